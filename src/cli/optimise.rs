@@ -130,6 +130,9 @@ fn print_summary(r: &optimise::RunResult) {
             println!("  objective {:.6}{base}", b.evaluation.objective);
         }
     }
+    if let Some(rr) = &r.reranking {
+        println!("{}", rr.summary());
+    }
     for n in &r.notes {
         eprintln!("note: {n}");
     }

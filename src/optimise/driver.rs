@@ -18,6 +18,7 @@ use super::evaluate::{Baseline, Evaluation, Evaluator, Point, lookup};
 use super::harness::{Harness, Record};
 use super::objective::{Objective, ProblemKind, SolverKind, split_set};
 use super::progress::{RunObserver, bar};
+use super::rerank::Reranking;
 use super::sampling::{GridSearch, RandomSearch};
 use super::seeds::{self, Stream};
 use super::space::SpaceVariable;
@@ -115,6 +116,9 @@ pub struct RunResult {
     /// run was interrupted).
     pub best: Option<Scored>,
     pub finalists: Vec<Finalist>,
+    /// How the finalists' order changed at the re-evaluation's fidelity (two or more
+    /// finalists): the multi-fidelity check of a screened search.
+    pub reranking: Option<Reranking>,
     pub sensitivity: Vec<SensitivityPoint>,
     pub interrupted: bool,
     pub termination: String,
@@ -219,6 +223,16 @@ impl RunResult {
                 "objective": num(f.scored.evaluation.objective),
                 "reproduced": f.reproduced,
             })).collect::<Vec<_>>(),
+            "reranking": self.reranking.as_ref().map(|r| json!({
+                "fine_rank": r.fine_rank,
+                "kendall_tau": num(r.kendall_tau),
+                "spearman_rho": num(r.spearman_rho),
+                "chosen_search_rank": r.chosen_search_rank,
+                "mean_abs_change": num(r.mean_abs_change),
+                "search_s_per_eval": num(r.search_s_per_eval),
+                "fine_s_per_eval": num(r.fine_s_per_eval),
+                "cost_ratio": num(r.cost_ratio()),
+            })),
             "sensitivity": self.sensitivity.iter().map(|s| json!({
                 "variable": obj.space.variables[s.variable].name,
                 "value": num(s.value),
@@ -570,6 +584,7 @@ pub fn run(objective: &Objective, options: &RunOptions) -> Result<RunResult, Err
 
     // finalists: the best distinct designs, re-evaluated
     let mut finalists = Vec::new();
+    let mut reranking = None;
     let mut best: Option<Scored> = None;
     let final_set: Vec<(String, toml::Value)> = obj
         .finalists
@@ -654,7 +669,9 @@ pub fn run(objective: &Objective, options: &RunOptions) -> Result<RunResult, Err
                 crn_seed: final_crn(k),
             })
             .collect();
+        let started = Instant::now();
         let evals = final_evaluator.evaluate_batch(&points, &pool);
+        let fine_s_per_eval = started.elapsed().as_secs_f64() / evals.len().max(1) as f64;
         final_evaluations += evals.len();
         for (c, &i) in chosen.iter().enumerate() {
             let group = &evals[c * seeds_n..(c + 1) * seeds_n];
@@ -682,6 +699,22 @@ pub fn run(objective: &Objective, options: &RunOptions) -> Result<RunResult, Err
             })
             .filter(|f| f.scored.evaluation.objective.is_finite())
             .map(|f| f.scored.clone());
+        // replayed generations of a resumed run took no time here
+        let search_s_per_eval = {
+            let evaluated = records
+                .iter()
+                .filter(|r| !r.cached && r.generation >= replayed)
+                .count();
+            eval_wall_s / evaluated.max(1) as f64
+        };
+        let objectives =
+            |pick: fn(&Finalist) -> f64| finalists.iter().map(pick).collect::<Vec<_>>();
+        reranking = Reranking::new(
+            &objectives(|f| f.search_objective),
+            &objectives(|f| f.scored.evaluation.objective),
+            search_s_per_eval,
+            fine_s_per_eval,
+        );
         if final_set.is_empty() && !obj.random() && finalists.iter().any(|f| !f.reproduced) {
             notes.push(
                 "a finalist's re-evaluation did not reproduce its search objective bit for bit"
@@ -818,6 +851,7 @@ pub fn run(objective: &Objective, options: &RunOptions) -> Result<RunResult, Err
         best_record,
         best,
         finalists,
+        reranking,
         sensitivity,
         interrupted,
         termination,

@@ -15,6 +15,7 @@ pub mod harness;
 pub mod interrupt;
 pub mod objective;
 pub mod progress;
+pub mod rerank;
 pub mod sampling;
 pub mod seeds;
 pub mod space;

@@ -332,6 +332,19 @@ pub fn page(result: &RunResult) -> Result<Page, Error> {
             .to_vec(),
             rows,
         );
+        if let Some(rr) = &result.reranking {
+            let fine: Vec<String> = rr.fine_rank.iter().map(usize::to_string).collect();
+            p.paragraph(format!(
+                "Multi-fidelity: the search screened at its scenes' fidelity, the finalists were                  re-ranked with {}. In search order their ranks after re-evaluation are {}: {}.",
+                if obj.finalists.set.is_empty() {
+                    "the same settings".to_string()
+                } else {
+                    obj.finalists.set.join(", ")
+                },
+                fine.join(", "),
+                rr.summary()
+            ));
+        }
     }
 
     // sensitivity

@@ -655,3 +655,78 @@ fn several_concepts_become_one_integer_variable_and_the_winner_is_named() {
         best.evaluation.concept == 1
     );
 }
+
+// ---------------------------------------------------------------------------------------------
+// multi-fidelity: screen analytically, re-rank the finalists on the SCM
+
+#[test]
+fn an_analytic_screen_re_ranked_on_the_scm_reports_how_the_order_changed() {
+    // 25 wheel radii screened by the quasi-static Wong–Reece level; the five best distinct
+    // designs re-evaluated on the SCM at 1 cm. The objective trades sinkage (falls with the
+    // radius) against mass (grows with it), both smooth at either level, so the SCM should
+    // keep the screen's order broadly (τ > 0) while costing orders of magnitude more.
+    let scene = wheel_scene(3.2, 1.2, 0.01, 0.2).replace(
+        "\"rig.speed=0.2\"]",
+        "\"rig.speed=0.2\", \"fidelity.preset=analytic\"]",
+    );
+    let text = format!(
+        "{}{scene}\n[[variable]]\nname = \"radius\"\nkey = \"wheel.radius\"\nmin = 0.10\nmax = 0.22\nstep = 0.005\n\
+         [[term]]\nmetric = \"sinkage\"\ngoal = \"minimise\"\nweight = 1.5\n\
+         [[term]]\nmetric = \"mass\"\ngoal = \"minimise\"\nweight = 1.0\n\
+         [solver]\nkind = \"grid\"\nbudget = 25\npopulation = 5\nseed = 3\n\
+         [finalists]\ncount = 5\nset = [\"fidelity.preset=normal\"]\n[sensitivity]\nenabled = false\n",
+        single_wheel(),
+    );
+    let (obj, dir) = objective("screened", &text);
+    let r = run(&obj, &options(&dir, "out", 2)).unwrap();
+    let rr = r
+        .reranking
+        .as_ref()
+        .expect("five finalists give a re-ranking");
+    eprintln!("{}", rr.summary());
+    for f in &r.finalists {
+        eprintln!(
+            "  radius {:.3} m: screen {:.5}, SCM {:.5}",
+            f.scored.point.values[0], f.search_objective, f.scored.evaluation.objective
+        );
+    }
+    assert_eq!(r.finalists.len(), 5);
+    // the finalists are the screen's best five, in its order
+    let screen: Vec<f64> = r.finalists.iter().map(|f| f.search_objective).collect();
+    assert!(screen.windows(2).all(|w| w[0] <= w[1]), "search order");
+    // the fine ranks order the SCM objectives, and the chosen design is the SCM's best
+    let fine: Vec<f64> = r
+        .finalists
+        .iter()
+        .map(|f| f.scored.evaluation.objective)
+        .collect();
+    for a in 0..5 {
+        for b in 0..5 {
+            if rr.fine_rank[a] < rr.fine_rank[b] {
+                assert!(fine[a] <= fine[b], "rank {a} before {b}: {fine:?}");
+            }
+        }
+    }
+    let chosen = &r.finalists[rr.chosen_search_rank - 1];
+    assert_eq!(
+        chosen.scored.evaluation.objective.to_bits(),
+        best_objective(&r).to_bits(),
+        "the design chosen is the best after re-evaluation"
+    );
+    assert!(
+        rr.kendall_tau > 0.0,
+        "the SCM keeps the analytic screen's order broadly: τ = {:.2} (reference > 0)",
+        rr.kendall_tau
+    );
+    assert!(
+        rr.cost_ratio() > 100.0,
+        "an SCM evaluation costs more than 100 screening ones: {:.0}×",
+        rr.cost_ratio()
+    );
+    let json = r.to_json();
+    assert_eq!(
+        json["reranking"]["chosen_search_rank"].as_u64(),
+        Some(rr.chosen_search_rank as u64)
+    );
+    assert!(json["reranking"]["kendall_tau"].is_number());
+}
