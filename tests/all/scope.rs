@@ -1,7 +1,9 @@
 //! Model only what a scene needs (issue 11), each shown by a counter: a hard-ground scene
 //! builds no soil grid; a single-wheel scene (the optimiser's stand-in bed) builds no rover;
 //! bodies that cannot touch anything are skipped by the contact stage (SCM and rigid plane);
-//! soil is stored only around the contact objects, so a larger terrain costs nothing.
+//! soil is stored only around the contact objects, so a larger terrain costs nothing; a
+//! scene without rocks builds no PCM, and with rocks the PCM stage looks only at the bodies
+//! whose bounds reach a rock's tree.
 
 use std::sync::Arc;
 
@@ -100,6 +102,81 @@ fn rover_on_soil_skips_bodies_above_the_soil_in_the_scm_stage() {
     assert_eq!(evaluated, objects as f64 * steps);
     assert!(non_wheels > 0.0 && skipped >= non_wheels * steps);
     assert!(skipped < evaluated, "the wheels are not skipped");
+}
+
+#[test]
+fn pcm_is_built_only_for_rocks_and_looks_only_at_bodies_that_reach_one() {
+    let model =
+        Model::compile(&Design::load(&repo_path("designs/exomars/exomars.toml")).unwrap()).unwrap();
+    let soil = |rocks: Option<toml::Value>| {
+        let mut sets = vec![
+            ("terrain.soil", toml::Value::String("mss-d".into())),
+            ("gravity", toml::Value::Float(3.71)),
+            ("fidelity.grid_spacing", toml::Value::Float(0.02)),
+            ("duration", toml::Value::Float(0.3)),
+        ];
+        if let Some(r) = rocks {
+            sets.push(("terrain.rocks", r));
+        }
+        scene("objectives/scenes/drive-flat-hard.toml", &sets)
+    };
+
+    // no rocks: no PCM stage at all
+    let plain_scene = soil(None);
+    let plain = Simulation::new(&model, &plain_scene, quiet()).unwrap();
+    let names: Vec<&str> = plain.contact_models().map(|m| m.name()).collect();
+    eprintln!("contact stages without rocks: {names:?}");
+    assert!(
+        !names.iter().any(|n| n.contains("PCM")),
+        "no PCM without rocks: {names:?}"
+    );
+    let out = plain.run();
+    assert!(
+        !out.contact_counters
+            .iter()
+            .any(|(n, _)| n.starts_with("pcm.")),
+        "no PCM counters without rocks"
+    );
+
+    // one small rock under the first wheel: the PCM looks at that wheel only
+    let mut probe = Simulation::new(&model, &plain_scene, quiet()).unwrap();
+    probe.step().unwrap();
+    let wheel = &model.wheels[0];
+    let hub = (probe.ws.kin.pose_wb[wheel.body] * wheel.pose_bw)
+        .translation
+        .vector;
+    let rock: toml::Value = toml::from_str::<toml::Table>(&format!(
+        "r = [{{ kind = \"rock\", x = {:.4}, y = {:.4}, radius = 0.04, buried = 0.5 }}]",
+        hub.x, hub.y
+    ))
+    .unwrap()["r"]
+        .clone();
+    let rocky = soil(Some(rock));
+    let sim = Simulation::new(&model, &rocky, quiet()).unwrap();
+    let objects = sim.objects.len() as f64;
+    let out = sim.run();
+    let steps = out.counters.steps as f64;
+    let c = &out.contact_counters;
+    let (evaluated, skipped, pairs) = (
+        counter(c, "pcm.object_steps"),
+        counter(c, "pcm.skipped_objects"),
+        counter(c, "pcm.candidate_pairs"),
+    );
+    eprintln!(
+        "PCM with one rock under wheel 0 at ({:.3}, {:.3}): {objects} objects × {steps} steps = \
+         {evaluated} object-steps, {skipped} skipped (reference (objects − 1) × steps = {}), \
+         {pairs} candidate pairs",
+        hub.x,
+        hub.y,
+        (objects - 1.0) * steps
+    );
+    assert_eq!(evaluated, objects * steps);
+    assert_eq!(
+        skipped,
+        (objects - 1.0) * steps,
+        "every body but the wheel on the rock is skipped at its tree's root box"
+    );
+    assert!(pairs > 0.0, "the wheel on the rock meets its triangles");
 }
 
 #[test]
