@@ -362,6 +362,23 @@ impl Bvh {
         pose_wb: &Isometry3<f64>,
         out: &mut Vec<(u32, u32)>,
     ) {
+        Self::overlapping_pairs_loosened(a, mesh_a, pose_wa, 0.0, b, mesh_b, pose_wb, out);
+    }
+
+    /// [`Bvh::overlapping_pairs`] with every box of `a` (nodes and triangles) loosened by
+    /// `margin_a` (m): the pairs of a surface whose triangles may move up to that far from
+    /// the mesh (a flexible rim's deflected segments).
+    #[allow(clippy::too_many_arguments)]
+    pub fn overlapping_pairs_loosened(
+        a: &Bvh,
+        mesh_a: &TriMesh,
+        pose_wa: &Isometry3<f64>,
+        margin_a: f64,
+        b: &Bvh,
+        mesh_b: &TriMesh,
+        pose_wb: &Isometry3<f64>,
+        out: &mut Vec<(u32, u32)>,
+    ) {
         out.clear();
         if a.nodes.is_empty() || b.nodes.is_empty() {
             return;
@@ -374,7 +391,7 @@ impl Bvh {
             let (ia, ib) = stack[sp];
             let na = &a.nodes[ia as usize];
             let nb = &b.nodes[ib as usize];
-            let wa = na.bounds.transformed(pose_wa);
+            let wa = na.bounds.transformed(pose_wa).loosened(margin_a);
             let wb = nb.bounds.transformed(pose_wb);
             if !wa.overlaps(&wb) {
                 continue;
@@ -387,7 +404,7 @@ impl Bvh {
                         boxes_b[k] = world_triangle_bounds(mesh_b, tb, pose_wb);
                     }
                     for &ta in &a.order[na.index as usize..(na.index + na.count) as usize] {
-                        let box_a = world_triangle_bounds(mesh_a, ta, pose_wa);
+                        let box_a = world_triangle_bounds(mesh_a, ta, pose_wa).loosened(margin_a);
                         if !box_a.overlaps(&wb) {
                             continue;
                         }

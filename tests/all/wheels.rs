@@ -103,6 +103,12 @@ fn segment_closed_form(r: f64, b: f64, kg: f64, kr: f64, s: usize, w: f64) -> [f
 /// segments: window means of (hub sag r − h, bottom deflection, contact length, ground load)
 /// and the free-rolling radius (hub travel over wheel rotation in the window).
 fn towed_on_hard_ground(kr: f64, s: usize, extra: &str) -> [f64; 5] {
+    towed_on(kr, s, "", extra, Path::new("inline-scene.toml"))
+}
+
+/// [`towed_on_hard_ground`] with `terrain` lines added to `[terrain]`, the scene read as if
+/// it were the file `scene_path` (relative terrain files resolve against its folder).
+fn towed_on(kr: f64, s: usize, terrain: &str, extra: &str, scene_path: &Path) -> [f64; 5] {
     let model = single_wheel(&[
         ("wheel.flexible.radial_stiffness", kr),
         ("wheel.flexible.segments", s as f64),
@@ -111,6 +117,7 @@ fn towed_on_hard_ground(kr: f64, s: usize, extra: &str) -> [f64; 5] {
 gravity = 9.81
 [terrain]
 friction = 0.8
+TERRAIN
 [rig]
 kind = "carriage"
 towed = true
@@ -119,8 +126,8 @@ speed = 0.05
 settle = 0.5
 ramp = 0.5
 "#;
-    let text = format!("{text}{extra}");
-    let scene = Scene::from_text(Path::new("inline-scene.toml"), &text).unwrap();
+    let text = format!("{}{extra}", text.replace("TERRAIN", terrain));
+    let scene = Scene::from_text(scene_path, &text).unwrap();
     let mut sim = Simulation::new(&model, &scene, SimOptions::default()).unwrap();
     let n = (sim.timing.duration / sim.dt).round() as usize;
     let w = &model.wheels[0];
@@ -214,6 +221,46 @@ fn a_flexible_rim_on_hard_ground_matches_the_segment_model_closed_form() {
         r,
         1e-3,
     );
+}
+
+#[test]
+fn a_flexible_rim_on_a_flat_pcm_mesh_matches_the_segment_model_and_the_plane() {
+    // the same towed wheel on a flat DEM (a PCM terrain mesh with the hard ground's layer,
+    // K/s = 2e8 Pa/m): the rim solves its segments against the PCM's elastic force, so
+    // load–deflection and contact length follow the segment model as on the rigid plane
+    // (measured: the same figures as the plane's to four digits)
+    let dir = crate::support::temp_dir("flex-pcm");
+    let mut grid = String::from("ncols 61\nnrows 21\nxllcenter -1\nyllcenter -1\ncellsize 0.1\n");
+    for _ in 0..21 {
+        grid.push_str(&vec!["0"; 61].join(" "));
+        grid.push('\n');
+    }
+    std::fs::write(dir.join("flat.asc"), grid).unwrap();
+    let (r, b, kg) = (0.25, 0.15, 2e8);
+    for (kr, s) in [(3e5, 48), (1e6, 96)] {
+        let [sag, delta, length, load, _] =
+            towed_on(kr, s, "dem = \"flat.asc\"", "", &dir.join("scene.toml"));
+        let [sag_ref, delta_ref, length_ref] = segment_closed_form(r, b, kg, kr, s, load);
+        eprintln!(
+            "PCM, k_r {kr:.0e} N/m², S {s}, W {load:.2} N: sag {:.3} mm (segment model {:.3}), \
+             bottom deflection {:.3} mm ({:.3}), contact length {:.2} mm ({:.2})",
+            sag * 1e3,
+            sag_ref * 1e3,
+            delta * 1e3,
+            delta_ref * 1e3,
+            length * 1e3,
+            length_ref * 1e3,
+        );
+        assert!(delta > 0.0, "the rim deflects on the PCM");
+        assert_rel("PCM: hub sag r − h (m)", sag, sag_ref, 0.03);
+        assert_rel(
+            "PCM: largest segment deflection (m)",
+            delta,
+            delta_ref,
+            0.03,
+        );
+        assert_rel("PCM: contact length (m)", length, length_ref, 0.03);
+    }
 }
 
 /// Grousers of the grouser tests: 16 straight grousers 10 mm high, 8 mm thick on the

@@ -103,6 +103,8 @@ pub struct Claim {
     /// Which of the terrain triangle's edges (bit k: edge from corner k to corner k + 1)
     /// bound R: the element reaches over that edge of the triangle.
     pub cut_edges: u8,
+    /// World box of R (for contact lengths).
+    pub bounds: crate::geometry::Aabb,
 }
 
 /// The region of the object triangle `e` claimed by terrain triangle `t` (unit outward normal
@@ -155,6 +157,7 @@ pub fn claim(
         max_depth: d0,
         depth_limited,
         cut_edges,
+        bounds: crate::geometry::Aabb::from_points(vs),
     };
     let mut d_prev = depth(&vs[1]);
     out.max_depth = out.max_depth.max(d_prev);

@@ -190,7 +190,22 @@ pub struct PcmTerrain {
     contacts: Vec<ElementContact>,
     /// Friction springs of contacts over sharp terrain edges.
     patches: Vec<EdgePatch>,
+    /// Flexible rims: each object's segment deflections (m), and the solve's scratch
+    /// (segment, candidate range of one element).
+    flex: Vec<Vec<f64>>,
+    flex_groups: Vec<(u16, u32, u32)>,
     counters: PcmCounters,
+}
+
+/// One claim of an element on a terrain triangle, with the law's blend.
+struct ElementClaim {
+    claim: clip::Claim,
+    /// Weight of the wheel-layer law (1: along the element normal, 0: the terrain's).
+    w: f64,
+    cos: f64,
+    n_t: Vector3<f64>,
+    /// The sharp terrain edge the claim belongs to (edge contact).
+    edge: Option<(u32, u32)>,
 }
 
 /// Per-element sums over its claims.
@@ -339,6 +354,26 @@ fn smoothstep(x: f64) -> f64 {
     x * x * (3.0 - 2.0 * x)
 }
 
+/// A rim vertex (object frame, axle along y) moved radially inward by `delta`.
+#[inline]
+fn deflected(v: &Point3<f64>, delta: f64) -> Point3<f64> {
+    if delta == 0.0 {
+        return *v;
+    }
+    let r = (v.x * v.x + v.z * v.z).sqrt();
+    if r > 0.0 {
+        Point3::new(v.x * (1.0 - delta / r), v.y, v.z * (1.0 - delta / r))
+    } else {
+        *v
+    }
+}
+
+/// A segment out of contact springing back through its damper over one step.
+fn relaxed(flex: &super::objects::FlexRim, delta: f64, dt: f64) -> f64 {
+    let c = if dt > 0.0 { flex.c_segment / dt } else { 0.0 };
+    (delta * c / (flex.k_segment + c)).max(0.0)
+}
+
 /// Weight of the wheel-layer law for an element facing a terrain triangle with cos.
 #[inline]
 fn wheel_law_weight(cos: f64) -> f64 {
@@ -376,6 +411,8 @@ impl PcmTerrain {
             candidates: Vec::new(),
             contacts: Vec::new(),
             patches: Vec::with_capacity(16),
+            flex: Vec::new(),
+            flex_groups: Vec::new(),
             counters: PcmCounters::default(),
         }
     }
@@ -474,14 +511,177 @@ impl PcmTerrain {
                 .iter()
                 .map(|o| AnchorSet::new(o.mesh.triangles.len()))
                 .collect();
+            self.flex = objects
+                .iter()
+                .map(|o| vec![0.0; o.flex.as_ref().map_or(0, |f| f.segments)])
+                .collect();
         }
     }
 
-    /// Gather the candidate pairs of object `obj` posed at `pose_wo` into `self.candidates`,
-    /// grouped by object triangle (ascending (element, mesh, terrain triangle)).
-    fn gather(&mut self, obj: &ContactObject, pose_wo: &Isometry3<f64>) {
+    /// The claim of element `e` (world corners, outward normal `n_e`) on triangle `b` of
+    /// mesh `m`: the law's blend by facing, and over a sharp terrain edge the wheel-layer law
+    /// along the element normal (a rigid corner pressed into the object's layer, so the law
+    /// holds however steep the element: u stays bounded by the corner).
+    fn element_claim(
+        &self,
+        e: &[Point3<f64>; 3],
+        n_e: &Vector3<f64>,
+        m: u32,
+        b: u32,
+        depth: f64,
+    ) -> Option<ElementClaim> {
+        let tm = &self.meshes[m as usize];
+        let n_t = tm.normals[b as usize];
+        let cos = -n_e.dot(&n_t);
+        if cos <= MIN_FACING {
+            return None;
+        }
+        let tri_pts = tm.mesh.triangle(b);
+        let mut w = wheel_law_weight(cos);
+        let dir = if w >= 1.0 {
+            *n_e
+        } else {
+            (n_e * w - n_t * (1.0 - w)).normalize()
+        };
+        let mut claim = clip::claim(e, &tri_pts, &n_t, &dir, depth)?;
+        // near a sharp edge (the claim reaches over it, or its centroid lies within the
+        // search depth of it) the claim belongs to that edge's contact
+        let edge = near_sharp_edge(tm, b, &claim, depth);
+        if edge.is_some() && w < 1.0 {
+            w = 1.0;
+            claim = clip::claim(e, &tri_pts, &n_t, n_e, depth)?;
+        }
+        Some(ElementClaim {
+            claim,
+            w,
+            cos,
+            n_t,
+            edge,
+        })
+    }
+
+    /// The elastic normal force (N, no damping) of element `a` of `obj` with its corners
+    /// moved radially inward by `delta`, over the candidate range `group`.
+    fn element_elastic_force(
+        &self,
+        obj: &ContactObject,
+        pose_wo: &Isometry3<f64>,
+        a: u32,
+        delta: f64,
+        group: std::ops::Range<usize>,
+        depth: f64,
+    ) -> f64 {
+        let n_e = pose_wo.rotation * obj.normals[a as usize];
+        let tri = obj.mesh.triangles[a as usize];
+        let e = tri.map(|v| pose_wo * deflected(&obj.mesh.vertices[v as usize], delta));
+        let mut f = 0.0;
+        for c in group {
+            let (_, m, b) = self.candidates[c];
+            if let Some(ec) = self.element_claim(&e, &n_e, m, b, depth) {
+                let tm = &self.meshes[m as usize];
+                let law = &self.laws[m as usize][tm.material_index(b)];
+                let d = ec.claim.depth_integral;
+                f += law.stiffness * (ec.w * d / ec.cos + (1.0 - ec.w) * d);
+            }
+        }
+        f
+    }
+
+    /// A flexible rim (DESIGN.md §8) on the terrain meshes: every segment in contact
+    /// balances its spring–damper against the elastic force of its elements (the terrain's
+    /// layer in series with the segment spring, [`super::objects::FlexRim::solve_segment`]);
+    /// segments out of contact spring back, damped. Returns the largest deflection of a
+    /// segment in contact.
+    fn solve_flex(
+        &mut self,
+        k: usize,
+        obj: &ContactObject,
+        pose_wo: &Isometry3<f64>,
+        dt: f64,
+        depth: f64,
+    ) -> f64 {
+        let Some(flex) = &obj.flex else {
+            return 0.0;
+        };
+        if self.flex[k].len() != flex.segments {
+            self.flex[k].clear();
+            self.flex[k].resize(flex.segments, 0.0);
+        }
+        // the candidate range of every element, by segment
+        self.flex_groups.clear();
+        let mut i = 0;
+        while i < self.candidates.len() {
+            let a = self.candidates[i].0;
+            let mut j = i + 1;
+            while j < self.candidates.len() && self.candidates[j].0 == a {
+                j += 1;
+            }
+            self.flex_groups
+                .push((flex.triangle_segment[a as usize], i as u32, j as u32));
+            i = j;
+        }
+        self.flex_groups.sort_unstable();
+        // the undeflected surface may lie up to δ_max deeper than the deflected one: claims
+        // searched that much deeper keep the force monotone in δ (deflecting only unloads),
+        // so the root is the equilibrium, never a spurious one where the search depth cuts
+        // the undeflected element away
+        let depth = depth + flex.max_deflection;
+        let mut deepest = 0.0_f64;
+        let mut g = 0;
+        while g < self.flex_groups.len() {
+            let seg = self.flex_groups[g].0;
+            let mut h = g + 1;
+            while h < self.flex_groups.len() && self.flex_groups[h].0 == seg {
+                h += 1;
+            }
+            let force = |delta: f64| {
+                self.flex_groups[g..h]
+                    .iter()
+                    .map(|&(_, i, j)| {
+                        let a = self.candidates[i as usize].0;
+                        self.element_elastic_force(
+                            obj,
+                            pose_wo,
+                            a,
+                            delta,
+                            i as usize..j as usize,
+                            depth,
+                        )
+                    })
+                    .sum::<f64>()
+            };
+            let prev = self.flex[k][seg as usize];
+            let d = if force(0.0) > 0.0 {
+                let (d, _) = flex.solve_segment(prev, dt, force);
+                deepest = deepest.max(d);
+                d
+            } else {
+                relaxed(flex, prev, dt)
+            };
+            self.flex[k][seg as usize] = d;
+            g = h;
+        }
+        // segments without candidates spring back (damped)
+        for s in 0..flex.segments {
+            if !self.flex_groups.iter().any(|e| e.0 as usize == s) {
+                self.flex[k][s] = relaxed(flex, self.flex[k][s], dt);
+            }
+        }
+        deepest
+    }
+
+    /// Gather the candidate pairs of object `k`, `obj`, posed at `pose_wo` into
+    /// `self.candidates`, grouped by object triangle (ascending (element, mesh, terrain
+    /// triangle)). A flexible rim's boxes are loosened by its deflection (the last step's
+    /// largest, with the room its solve may move this step), so the pairs of its deflected
+    /// surface are found: its undeflected bottom lies deeper than the search depth.
+    fn gather(&mut self, k: usize, obj: &ContactObject, pose_wo: &Isometry3<f64>) {
         self.candidates.clear();
-        let obj_box = obj.bvh.root_bounds().transformed(pose_wo);
+        let margin = obj.flex.as_ref().map_or(0.0, |f| {
+            let largest = self.flex[k].iter().copied().fold(0.0, f64::max);
+            (1.5 * largest + 0.02 * f.max_deflection).min(f.max_deflection)
+        });
+        let obj_box = obj.bvh.root_bounds().transformed(pose_wo).loosened(margin);
         let mut sources = 0;
         let mut overlapped = 0;
         for (m, bp) in self.broad.iter().enumerate() {
@@ -492,10 +692,11 @@ impl PcmTerrain {
             let before = self.candidates.len();
             match self.options.broad_phase {
                 BroadPhase::Tree => {
-                    Bvh::overlapping_pairs(
+                    Bvh::overlapping_pairs_loosened(
                         &obj.bvh,
                         &obj.mesh,
                         pose_wo,
+                        margin,
                         &bp.bvh,
                         &bp.mesh,
                         &Isometry3::identity(),
@@ -539,15 +740,30 @@ impl ContactModel for PcmTerrain {
         let damping_time = self.options.anchor_damping_time.unwrap_or(dt);
         for (k, obj) in objects.iter().enumerate() {
             let pose_wo = kin.pose_wb[obj.body] * obj.pose_bo;
-            self.gather(obj, &pose_wo);
+            self.gather(k, obj, &pose_wo);
             self.counters.object_steps += 1;
             if self.gathered_sources == 0 {
                 self.counters.skipped_objects += 1;
             }
+            // a flexible rim gives first; the contact is then taken on the deflected surface
+            let rim_deflection = self.solve_flex(k, obj, &pose_wo, dt, depth);
+            forces[k].rim_deflection = forces[k].rim_deflection.max(rim_deflection);
             self.counters.candidate_pairs += self.candidates.len() as u64;
             let out = &mut forces[k];
             let had_contact = out.elements > 0;
             let mut normal_total = Vector3::zeros();
+            // contact length: the extent of the claimed regions along the heading (the axle
+            // × the base normal)
+            let heading = {
+                let up = self.options.rot_wb * Vector3::z();
+                let hd = (pose_wo.rotation * Vector3::y()).cross(&up);
+                if hd.norm() > 1e-9 {
+                    hd.normalize()
+                } else {
+                    Vector3::x()
+                }
+            };
+            let (mut lmin, mut lmax) = (f64::INFINITY, f64::NEG_INFINITY);
             let mut i = 0;
             while i < self.candidates.len() {
                 let a = self.candidates[i].0;
@@ -562,51 +778,38 @@ impl ContactModel for PcmTerrain {
                     continue;
                 }
                 let tri = obj.mesh.triangles[a as usize];
-                let e = [
-                    pose_wo * obj.mesh.vertices[tri[0] as usize],
-                    pose_wo * obj.mesh.vertices[tri[1] as usize],
-                    pose_wo * obj.mesh.vertices[tri[2] as usize],
-                ];
+                let delta = obj.flex.as_ref().map_or(0.0, |f| {
+                    self.flex[k][f.triangle_segment[a as usize] as usize]
+                });
+                let e = tri.map(|v| pose_wo * deflected(&obj.mesh.vertices[v as usize], delta));
                 let mut s = ElementSums::ZERO;
                 for c in group {
                     let (_, m, b) = self.candidates[c];
+                    let Some(ec) = self.element_claim(&e, &n_e, m, b, depth) else {
+                        continue;
+                    };
+                    let ElementClaim {
+                        claim: cl,
+                        w,
+                        cos,
+                        n_t,
+                        edge,
+                    } = ec;
+                    if let Some(edge) = edge
+                        && s.edge.is_none()
+                    {
+                        s.edge = Some((m, edge.0, edge.1));
+                    }
                     let tm = &self.meshes[m as usize];
-                    let n_t = tm.normals[b as usize];
-                    let cos = -n_e.dot(&n_t);
-                    if cos <= MIN_FACING {
-                        continue;
-                    }
-                    let tri_pts = tm.mesh.triangle(b);
-                    let mut w = wheel_law_weight(cos);
-                    let dir = if w >= 1.0 {
-                        n_e
-                    } else {
-                        (n_e * w - n_t * (1.0 - w)).normalize()
-                    };
-                    let Some(mut cl) = clip::claim(&e, &tri_pts, &n_t, &dir, depth) else {
-                        continue;
-                    };
-                    // near a sharp edge (the claim reaches over it, or its centroid lies
-                    // within the search depth of it) the claim belongs to that edge's contact:
-                    // a rigid corner pressed into the object's layer, so the wheel-layer law
-                    // holds however steep the element (u stays bounded by the corner)
-                    if let Some(edge) = near_sharp_edge(tm, b, &cl, depth) {
-                        if w < 1.0 {
-                            w = 1.0;
-                            match clip::claim(&e, &tri_pts, &n_t, &n_e, depth) {
-                                Some(c) => cl = c,
-                                None => continue,
-                            }
-                        }
-                        if s.edge.is_none() {
-                            s.edge = Some((m, edge.0, edge.1));
-                        }
-                    }
                     let law = &self.laws[m as usize][tm.material_index(b)];
                     self.counters.claims += 1;
                     self.counters.depth_limited += cl.depth_limited as u64;
                     s.claims += 1;
                     s.area += cl.area;
+                    let (c, e) = (cl.bounds.center(), cl.bounds.half_extents());
+                    let reach = e.dot(&heading.abs());
+                    lmin = lmin.min(c.coords.dot(&heading) - reach);
+                    lmax = lmax.max(c.coords.dot(&heading) + reach);
                     s.k_area += law.stiffness * cl.area;
                     s.kt_area += law.shear_stiffness * cl.area;
                     s.max_depth = s.max_depth.max(cl.max_depth);
@@ -820,6 +1023,9 @@ impl ContactModel for PcmTerrain {
                 p.touched = false;
                 keep
             });
+            if lmax > lmin {
+                out.contact_length = out.contact_length.max(lmax - lmin);
+            }
             // the contact normal: this model's if it is the only one touching the object,
             // otherwise keep the first model's normal and add the load along it
             if out.elements > 0 && normal_total != Vector3::zeros() {
