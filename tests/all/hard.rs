@@ -1,6 +1,6 @@
 //! Hard cases (issue 12): runs at the edge of what the models hold — full slip, a locked
 //! wheel, a drop, a wheel sunk past its axle, a 45° slope, zero gravity, a grid coarser than
-//! the grousers, a time step above the stability limit, a parked rover, a long traverse —
+//! the grousers, a time step above the stability limit, a parked rover, a ten-minute traverse —
 //! each with a physical expectation (measured / reference / tolerance printed), never only
 //! "no NaN"; and forced divergences that must end as soft failures naming time, body and
 //! cause. Grids are coarse and runs short where the physics allows (2 cores).
@@ -685,7 +685,7 @@ fn a_rover_parked_on_a_15_degree_slope_for_a_minute_creeps_less_than_a_millimetr
 }
 
 // ---------------------------------------------------------------------------------------------
-// A long traverse: soil volume and energy bookkeeping stay bounded
+// A ten-minute traverse: soil volume and energy bookkeeping stay bounded, nothing drifts
 // ---------------------------------------------------------------------------------------------
 
 /// Σ (z_ref − z0) h² over the grid: the volume above the original surface (m³).
@@ -697,31 +697,69 @@ fn volume_above_z0(grid: &SoilGrid) -> f64 {
         .sum()
 }
 
+/// The books of one minute of a long traverse.
+#[derive(Debug, Default, Clone, Copy)]
+struct Minute {
+    /// Drive input, drawbar work and soil dissipation over the minute (J).
+    drive_j: f64,
+    drawbar_j: f64,
+    soil_j: f64,
+    /// At the minute's end: |compacted + deposited − displaced| / displaced, and
+    /// |volume above z0 − deposited| / deposited.
+    volume_error: f64,
+    surface_error: f64,
+    /// At the minute's end: the largest per-step bookkeeping residual so far (m³).
+    residual: f64,
+    closed: bool,
+}
+
+/// Mean of a series channel over the rows with `t0 ≤ time < t1`.
+fn series_mean(out: &Outcome, channel: &str, t0: f64, t1: f64) -> f64 {
+    let t = out.series.column("time").unwrap();
+    let x = out.series.column(channel).unwrap();
+    let (sum, n) = t
+        .iter()
+        .zip(&x)
+        .filter(|(t, _)| (t0..t1).contains(*t))
+        .fold((0.0, 0_usize), |(s, n), (_, x)| (s + x, n + 1));
+    sum / n.max(1) as f64
+}
+
 #[test]
-fn a_long_single_wheel_traverse_keeps_its_soil_volume_and_energy_books_balanced() {
-    // lunar-nominal at lunar gravity, s = 0.2, ω r_ref 0.2 m/s, coarse preset (h 2 cm, dt
-    // 1 ms); the wheel travels 19 m in 120 s over fresh soil all the way
+fn a_ten_minute_single_wheel_traverse_keeps_its_books_balanced_and_does_not_drift() {
+    // lunar-nominal at lunar gravity, s = 0.2, coarse preset at dt 1.4 ms (ω_max dt ≈ 0.37,
+    // below the 0.4 at which the time-step check warns) and h = b/7 = 2.1 cm (the preset's
+    // 1.7 cm takes 2.3× the time; 3 cm no longer erodes, and erosion is one of the books
+    // under test). After 10 s of settling and ramping, ten steady minutes at ω r_ref
+    // 0.075 m/s: the carriage travels 37 m, short of the bed's 50 m rail (carriage_x's upper
+    // limit: past it the end stop, not the soil, sets the drawbar pull), and since the grid
+    // grows by tiles on demand the wheel runs on fresh soil all the way, never over its own
+    // track.
     let m = model("single-wheel");
     let g = 1.62;
-    let duration = 120.0;
+    let (settled, minute, minutes_n) = (10.0, 60.0, 10);
+    let duration = settled + minute * minutes_n as f64;
     let text = format!(
         r#"
 gravity = {g}
 duration = {duration}
-window = [10.0, {duration}]
+window = [{settled}, {duration}]
 [terrain]
 soil = "lunar-nominal"
 [rig]
 kind = "carriage"
 load = {}
 slip = 0.2
-speed = 0.2
+speed = 0.075
 settle = 1.0
 ramp = 1.0
 [fidelity]
 preset = "coarse"
+dt = 1.4e-3
+grid_spacing = {}
 "#,
-        dead_load(&m, 62.1, g)
+        dead_load(&m, 62.1, g),
+        B / 7.0
     );
     let sc = scene(&text);
     let options = SimOptions {
@@ -736,30 +774,79 @@ preset = "coarse"
         .unwrap();
     let drive_dof = m.base_dofs + m.drives[0].dof;
     let h_dof = m.base_dofs + m.horizontal_dof.unwrap();
-    // energies over the two halves of the steady part: drive input, drawbar work, soil
-    let mut books = [[0.0_f64; 3]; 2];
     let dt = sim.dt;
+    let mut minutes = vec![Minute::default(); minutes_n];
     run_with(&mut sim, |sim| {
-        let t = sim.state.time;
-        if t < 10.0 {
+        // a step belongs to the minute holding its midpoint
+        let mid = sim.state.time - 0.5 * dt - settled;
+        if mid < 0.0 {
             return;
         }
-        let half = usize::from(t >= 10.0 + (duration - 10.0) / 2.0);
-        let tq = sim.drive_torque(0);
-        books[half][0] += tq * sim.state.v[drive_dof] * dt;
-        books[half][1] += sim.drawbar_pull() * sim.state.v[h_dof] * dt;
-        books[half][2] += sim.forces[k].dissipated_j;
+        let i = ((mid / minute) as usize).min(minutes_n - 1);
+        let b = &mut minutes[i];
+        b.drive_j += sim.drive_torque(0) * sim.state.v[drive_dof] * dt;
+        b.drawbar_j += sim.drawbar_pull() * sim.state.v[h_dof] * dt;
+        b.soil_j += sim.forces[k].dissipated_j;
+        if mid + dt >= minute * (i + 1) as f64 && !b.closed {
+            let scm = sim.scm().unwrap();
+            let f = scm.flow;
+            b.volume_error = (f.compacted + f.deposited - f.displaced).abs() / f.displaced;
+            b.surface_error = (volume_above_z0(&scm.grid) - f.deposited).abs() / f.deposited;
+            b.residual = f.residual;
+            b.closed = true;
+        }
     });
     let scm = sim.scm().unwrap();
     let f = scm.flow;
     let volume = volume_above_z0(&scm.grid);
-    let out = complete(sim.finish(), "long traverse");
-    assert_series_finite(&out, "long traverse");
+    let out = complete(sim.finish(), "ten-minute traverse");
+    assert_series_finite(&out, "ten-minute traverse");
     eprintln!(
-        "traverse: displaced {:.4e} m³, compacted {:.4e}, deposited {:.4e}, eroded {:.4e}, \
-         above z0 {volume:.4e}, residual {:.2e}; books {books:?}",
-        f.displaced, f.compacted, f.deposited, f.eroded, f.residual
+        "traverse: {} steps of {dt:.1e} s, ω_max dt {:.3}, {} unstable; displaced {:.4e} m³, \
+         compacted {:.4e}, deposited {:.4e}, eroded {:.4e}, above z0 {volume:.4e}, residual \
+         {:.2e}",
+        out.counters.steps,
+        out.counters.max_omega_dt,
+        out.counters.dt_unstable_steps,
+        f.displaced,
+        f.compacted,
+        f.deposited,
+        f.eroded,
+        f.residual
     );
+    let dp: Vec<f64> = (0..minutes_n)
+        .map(|i| {
+            let t0 = settled + minute * i as f64;
+            series_mean(&out, "drawbar_pull_n", t0, t0 + minute)
+        })
+        .collect();
+    let sinkage: Vec<f64> = (0..minutes_n)
+        .map(|i| {
+            let t0 = settled + minute * i as f64;
+            series_mean(&out, "sinkage_m.wheel", t0, t0 + minute)
+        })
+        .collect();
+    for (i, b) in minutes.iter().enumerate() {
+        eprintln!(
+            "minute {i}: DP {:.4} N, sinkage {:.3} mm, drive {:.3} J, drawbar {:.3} J, soil \
+             {:.3} J; books error {:.2e} (volume), {:.2e} (surface), residual {:.2e} m³",
+            dp[i],
+            sinkage[i] * 1e3,
+            b.drive_j,
+            b.drawbar_j,
+            b.soil_j,
+            b.volume_error,
+            b.surface_error,
+            b.residual
+        );
+    }
+    assert_eq!(
+        out.counters.dt_unstable_steps, 0,
+        "dt {dt:.1e} s stays below the stability limit (ω_max dt {:.3} ≤ 0.4)",
+        out.counters.max_omega_dt
+    );
+
+    // the soil-volume books, at the end and at every minute's end
     crate::support::assert_rel(
         "traverse: compacted + deposited = displaced (m³)",
         f.compacted + f.deposited,
@@ -772,9 +859,40 @@ preset = "coarse"
         f.deposited,
         1e-6,
     );
-    for (half, [input, drawbar, soil]) in books.iter().enumerate() {
+    let worst = |e: fn(&Minute) -> f64| minutes.iter().map(e).fold(0.0, f64::max);
+    assert_within(
+        "traverse: worst minute-end |compacted + deposited − displaced| / displaced",
+        worst(|b| b.volume_error),
+        0.0,
+        1e-9,
+    );
+    assert_within(
+        "traverse: worst minute-end |above z0 − deposited| / deposited",
+        worst(|b| b.surface_error),
+        0.0,
+        1e-6,
+    );
+    // no growth: the largest per-step residual of the last nine minutes is that of the first
+    // within rounding
+    assert_within(
+        "traverse: largest per-step residual after ten minutes vs after one (m³)",
+        minutes[minutes_n - 1].residual,
+        0.0,
+        10.0 * minutes[0].residual.max(1e-18),
+    );
+
+    // the energy books over the two halves
+    let half = |h: usize| {
+        minutes[h * minutes_n / 2..(h + 1) * minutes_n / 2]
+            .iter()
+            .fold([0.0; 3], |[d, w, s], b| {
+                [d + b.drive_j, w + b.drawbar_j, s + b.soil_j]
+            })
+    };
+    let books = [half(0), half(1)];
+    for (h, [input, drawbar, soil]) in books.iter().enumerate() {
         assert_within(
-            &format!("traverse half {half}: soil dissipation (J) ≤ drive input − drawbar work"),
+            &format!("traverse half {h}: soil dissipation (J) ≤ drive input − drawbar work"),
             *soil,
             0.0,
             1.01 * (input - drawbar),
@@ -786,7 +904,32 @@ preset = "coarse"
         books[0][0],
         0.10,
     );
+
+    // drift: the last minute against the first after settling
+    let last = minutes_n - 1;
+    crate::support::assert_rel(
+        "traverse: drawbar pull, last minute vs first (N)",
+        dp[last],
+        dp[0],
+        DRIFT_BAND,
+    );
+    crate::support::assert_rel(
+        "traverse: sinkage, last minute vs first (m)",
+        sinkage[last],
+        sinkage[0],
+        DRIFT_BAND,
+    );
+    crate::support::assert_rel(
+        "traverse: drive energy, last minute vs first (J)",
+        minutes[last].drive_j,
+        minutes[0].drive_j,
+        DRIFT_BAND,
+    );
 }
+
+/// Largest relative change of a steady quantity from the first to the last minute of the
+/// ten-minute traverse (fresh homogeneous soil: nothing should change but noise).
+const DRIFT_BAND: f64 = 0.01;
 
 // ---------------------------------------------------------------------------------------------
 // Divergence: a run that blows up stops with a soft failure naming time, body and cause
