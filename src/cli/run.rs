@@ -8,9 +8,9 @@ use regolith::design::Design;
 use regolith::design::variables::{is_design_key, parse_value};
 use regolith::error::Error;
 use regolith::model::Model;
-use regolith::report::{prepare_output_dir, write_atomic};
+use regolith::report::{MIN_FREE_BYTES, prepare_output_dir, require_free_space, write_atomic};
 use regolith::scene::sim::SimOptions;
-use regolith::scene::{Outcome, Scene};
+use regolith::scene::{Outcome, Scene, Simulation};
 use serde_json::{Value, json};
 
 #[derive(clap::Args, Debug)]
@@ -186,7 +186,16 @@ pub fn run(args: &Args) -> Result<(), Error> {
         prepare_output_dir(dir)?;
     }
     let model = Model::compile(&design)?;
-    let out = regolith::scene::analytic::run_scene(&model, &scene, SimOptions::default())?;
+    let out = if scene.fidelity.preset == regolith::scene::Preset::Analytic {
+        regolith::scene::analytic::outcome(&model, &scene)?
+    } else {
+        let sim = Simulation::new(&model, &scene, SimOptions::default())?;
+        if let Some(dir) = &args.out {
+            // room for the series on top of the minimum, still before the work starts
+            require_free_space(dir, MIN_FREE_BYTES + sim.series_bytes_estimate())?;
+        }
+        sim.run()
+    };
     let mut summary = outcome_json(&design, &model, &scene, &out);
     let estimate = if args.estimate_error && out.complete() {
         if scene.fidelity.preset == regolith::scene::Preset::Analytic {

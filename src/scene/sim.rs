@@ -414,6 +414,16 @@ impl<'a> Simulation<'a> {
             .find_map(|c| c.as_any().downcast_ref::<crate::contact::scm::ScmContact>())
     }
 
+    /// About the size of this run's time-series CSV (bytes): one row per sample interval over
+    /// the duration, some 20 bytes a value. For the free-space check before the work starts.
+    pub fn series_bytes_estimate(&self) -> u64 {
+        if !self.options.record_series {
+            return 0;
+        }
+        let rows = (self.timing.duration / self.options.sample_interval).ceil() + 1.0;
+        (rows * self.series.names.len() as f64 * 20.0) as u64
+    }
+
     /// Start the rig over from its initial state, keeping the terrain as it is (a second pass
     /// in the rut of the first). Statistics and the series start afresh; counters go on.
     pub fn restart_keeping_terrain(&mut self) {

@@ -1145,6 +1145,59 @@ fn an_unwritable_output_folder_is_an_error_before_the_work_starts() {
     }
 }
 
+#[test]
+fn a_full_disk_is_an_error_before_the_work_starts() {
+    let dir = crate::support::temp_dir("hard-cli-full-disk");
+    let scene_path = dir.join("long.toml");
+    // a long run: if the check came after the work, the test would take minutes
+    std::fs::write(&scene_path, "duration = 600.0\n[rig]\nkind = \"park\"\n").unwrap();
+    let design = repo_path("designs/mer/mer.toml");
+    let out_dir = dir.join("out");
+    // the free space statvfs would report: none at all fails the 16 MiB every command
+    // needs; 20 MB pass that but not the 10-minute series of mer on top
+    let cases = [
+        (
+            0_u64,
+            "0 bytes (0.0 MiB) free",
+            "16777216 bytes (16.0 MiB) needed",
+        ),
+        (20_000_000, "20000000 bytes (19.1 MiB) free", "MiB) needed"),
+    ];
+    for (free, says_free, says_needed) in cases {
+        let started = std::time::Instant::now();
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_regolith"))
+            .arg("run")
+            .arg(&design)
+            .arg("--scene")
+            .arg(&scene_path)
+            .arg("--out")
+            .arg(&out_dir)
+            .env("NO_COLOR", "1")
+            .env("REGOLITH_FAKE_FREE_BYTES", free.to_string())
+            .output()
+            .unwrap();
+        let wall = started.elapsed().as_secs_f64();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        eprintln!(
+            "{free} bytes free: exit {:?} in {wall:.2} s\n{stderr}",
+            out.status.code()
+        );
+        assert_eq!(out.status.code(), Some(3), "an output problem exits 3");
+        let expected = format!("cannot write {}: the disk is too full: ", out_dir.display());
+        assert!(stderr.contains(&expected), "{stderr}");
+        assert!(
+            stderr.contains(says_free) && stderr.contains(says_needed),
+            "{stderr}"
+        );
+        assert!(wall < 5.0, "the error came after the work ({wall:.1} s)");
+        assert_eq!(
+            std::fs::read_dir(&out_dir).unwrap().count(),
+            0,
+            "nothing written"
+        );
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Contact singularities: a wheel landing on a rock edge, a rover tipped onto its side
 // ---------------------------------------------------------------------------------------------
