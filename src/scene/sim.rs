@@ -1310,6 +1310,25 @@ fn default_timing(model: &Model, scene: &Scene, warnings: &mut Vec<String>) -> T
         }
     }
     let duration = scene.duration.unwrap_or(settle + ramp_len + lead + run);
+    // a carriage driven into its rail's end stop measures the stop, not the soil
+    if rig.kind == RigKind::Carriage
+        && let Some(h) = model.horizontal_dof
+        && let body = &model.bodies[model.dof_body[h]]
+        && let Some([_, end]) = body.limit
+    {
+        let (_, v) = rig.wheel_and_carriage_speed();
+        // the half-cosine speed ramp from `settle` covers half its length at full speed
+        let travel = v * (duration - settle - 0.5 * ramp_len).max(0.0);
+        if travel > end {
+            warnings.push(format!(
+                "the carriage travels {travel:.1} m in {duration} s but its rail (joint {}) \
+                 ends at {end} m: from t ≈ {:.0} s the end stop, not the soil, sets the drawbar \
+                 pull; shorten the run or slow the carriage",
+                body.joint_name,
+                settle + 0.5 * ramp_len + end / v
+            ));
+        }
+    }
     let window = scene
         .window
         .unwrap_or([(settle + ramp_len + lead).min(duration), duration]);

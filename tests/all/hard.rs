@@ -840,6 +840,11 @@ grid_spacing = {}
             b.residual
         );
     }
+    assert!(
+        !out.warnings.iter().any(|w| w.contains("rail")),
+        "the carriage stays on its rail: {:?}",
+        out.warnings
+    );
     assert_eq!(
         out.counters.dt_unstable_steps, 0,
         "dt {dt:.1e} s stays below the stability limit (ω_max dt {:.3} ≤ 0.4)",
@@ -924,6 +929,26 @@ grid_spacing = {}
         minutes[last].drive_j,
         minutes[0].drive_j,
         DRIFT_BAND,
+    );
+}
+
+#[test]
+fn a_carriage_run_past_the_end_of_its_rail_is_warned_about() {
+    // the ten-minute traverse at 0.2 m/s would run the carriage 96 m along a 50 m rail
+    let m = model("single-wheel");
+    let text = "gravity = 1.62\nduration = 610.0\n[terrain]\nsoil = \"lunar-nominal\"\n[rig]\n\
+                kind = \"carriage\"\nslip = 0.2\nspeed = 0.2\nsettle = 1.0\nramp = 1.0\n";
+    let warnings = Simulation::new(&m, &scene(text), SimOptions::default())
+        .unwrap()
+        .finish()
+        .warnings;
+    eprintln!("{warnings:#?}");
+    let rail: Vec<_> = warnings.iter().filter(|w| w.contains("rail")).collect();
+    assert_eq!(rail.len(), 1, "one warning about the rail: {warnings:?}");
+    assert!(
+        rail[0].starts_with("the carriage travels 97.4 m in 610 s but its rail (joint carriage_x) ends at 50 m: from t ≈ 314 s"),
+        "{}",
+        rail[0]
     );
 }
 
