@@ -414,6 +414,16 @@ impl<'a> Simulation<'a> {
             .find_map(|c| c.as_any().downcast_ref::<crate::contact::scm::ScmContact>())
     }
 
+    /// About the size of this run's time-series CSV (bytes): one row per sample interval over
+    /// the duration, some 20 bytes a value. For the free-space check before the work starts.
+    pub fn series_bytes_estimate(&self) -> u64 {
+        if !self.options.record_series {
+            return 0;
+        }
+        let rows = (self.timing.duration / self.options.sample_interval).ceil() + 1.0;
+        (rows * self.series.names.len() as f64 * 20.0) as u64
+    }
+
     /// Start the rig over from its initial state, keeping the terrain as it is (a second pass
     /// in the rut of the first). Statistics and the series start afresh; counters go on.
     pub fn restart_keeping_terrain(&mut self) {
@@ -1300,6 +1310,25 @@ fn default_timing(model: &Model, scene: &Scene, warnings: &mut Vec<String>) -> T
         }
     }
     let duration = scene.duration.unwrap_or(settle + ramp_len + lead + run);
+    // a carriage driven into its rail's end stop measures the stop, not the soil
+    if rig.kind == RigKind::Carriage
+        && let Some(h) = model.horizontal_dof
+        && let body = &model.bodies[model.dof_body[h]]
+        && let Some([_, end]) = body.limit
+    {
+        let (_, v) = rig.wheel_and_carriage_speed();
+        // the half-cosine speed ramp from `settle` covers half its length at full speed
+        let travel = v * (duration - settle - 0.5 * ramp_len).max(0.0);
+        if travel > end {
+            warnings.push(format!(
+                "the carriage travels {travel:.1} m in {duration} s but its rail (joint {}) \
+                 ends at {end} m: from t ≈ {:.0} s the end stop, not the soil, sets the drawbar \
+                 pull; shorten the run or slow the carriage",
+                body.joint_name,
+                settle + 0.5 * ramp_len + end / v
+            ));
+        }
+    }
     let window = scene
         .window
         .unwrap_or([(settle + ramp_len + lead).min(duration), duration]);
