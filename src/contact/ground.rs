@@ -14,7 +14,7 @@
 use nalgebra::{Point3, Vector3};
 
 use super::anchors::{AnchorLaw, AnchorSet};
-use super::objects::ContactObject;
+use super::objects::{ContactObject, FlexRim, radial};
 use super::{ContactModel, ObjectForce};
 use crate::dynamics::Kinematics;
 
@@ -186,14 +186,6 @@ pub fn object_on_plane(
     // a flexible rim: solve each segment's deflection against the ground first (the
     // ground's elastic layer in series with the segment spring), then take the contact on
     // the deflected surface
-    let radial = |v: &Point3<f64>| {
-        let r = (v.x * v.x + v.z * v.z).sqrt();
-        if r > 0.0 {
-            Vector3::new(v.x / r, 0.0, v.z / r)
-        } else {
-            Vector3::zeros()
-        }
-    };
     if let Some(flex) = &obj.flex {
         if flex_delta.len() != flex.segments {
             flex_delta.clear();
@@ -240,7 +232,7 @@ pub fn object_on_plane(
                     if d[0] <= 0.0 && d[1] <= 0.0 && d[2] <= 0.0 {
                         continue;
                     }
-                    let p = [0, 1, 2].map(|k| e.v[k] - radial(&e.v[k]) * delta);
+                    let p = e.v.map(|v| FlexRim::deflected(&v, delta));
                     let (iu, _, _) = clipped_moments(p, d);
                     f += plane.stiffness * iu / e.facing;
                 }
@@ -255,8 +247,7 @@ pub fn object_on_plane(
         for k in 0..flex.segments {
             let in_contact = flex_facets.iter().any(|e| e.segment as usize == k);
             if !in_contact {
-                let c = if dt > 0.0 { flex.c_segment / dt } else { 0.0 };
-                flex_delta[k] *= c / (flex.k_segment + c);
+                flex_delta[k] = flex.relaxed(flex_delta[k], dt);
             }
         }
         let down_o = -n_o;
@@ -284,7 +275,7 @@ pub fn object_on_plane(
             .map_or(0.0, |f| flex_delta[f.triangle_segment[t] as usize]);
         let vd = |k: usize| {
             let v = obj.mesh.vertices[tri[k] as usize];
-            v - radial(&v) * delta
+            FlexRim::deflected(&v, delta)
         };
         let vo = [vd(0), vd(1), vd(2)];
         let d = [

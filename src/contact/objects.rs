@@ -169,6 +169,18 @@ impl FlexRim {
         }
     }
 
+    /// A segment out of contact springing back through its damper over one step.
+    pub fn relaxed(&self, delta: f64, dt: f64) -> f64 {
+        let c = if dt > 0.0 { self.c_segment / dt } else { 0.0 };
+        (delta * c / (self.k_segment + c)).max(0.0)
+    }
+
+    /// A rim vertex (object frame, axle along y) moved radially inward by `delta`.
+    #[inline]
+    pub fn deflected(v: &Point3<f64>, delta: f64) -> Point3<f64> {
+        v - radial(v) * delta
+    }
+
     /// The segment equilibrium k δ + c (δ − δ_prev)/dt = F(δ) on [0, δ_max], F decreasing in
     /// δ (the contact unloads as the rim gives): Illinois regula falsi on a bracket, so the
     /// answer is bounded and unique — no step-to-step flip-flop. Returns (δ, bottomed out).
@@ -232,6 +244,18 @@ impl FlexRim {
             }
         }
         (0.5 * (a + b), false)
+    }
+}
+
+/// The outward radial unit vector of a point in a wheel's frame (axle along y); zero on the
+/// axle.
+#[inline]
+pub fn radial(v: &Point3<f64>) -> Vector3<f64> {
+    let r = (v.x * v.x + v.z * v.z).sqrt();
+    if r > 0.0 {
+        Vector3::new(v.x / r, 0.0, v.z / r)
+    } else {
+        Vector3::zeros()
     }
 }
 

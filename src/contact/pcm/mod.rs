@@ -71,7 +71,7 @@ use nalgebra::{Isometry3, Point3, Rotation3, Vector3};
 
 use self::terrain_mesh::BroadPhaseMesh;
 use super::anchors::{AnchorLaw, AnchorSet};
-use super::objects::ContactObject;
+use super::objects::{ContactObject, FlexRim};
 use super::{ContactModel, ObjectForce};
 use crate::dynamics::Kinematics;
 use crate::geometry::Bvh;
@@ -354,24 +354,10 @@ fn smoothstep(x: f64) -> f64 {
     x * x * (3.0 - 2.0 * x)
 }
 
-/// A rim vertex (object frame, axle along y) moved radially inward by `delta`.
-#[inline]
-fn deflected(v: &Point3<f64>, delta: f64) -> Point3<f64> {
-    if delta == 0.0 {
-        return *v;
-    }
-    let r = (v.x * v.x + v.z * v.z).sqrt();
-    if r > 0.0 {
-        Point3::new(v.x * (1.0 - delta / r), v.y, v.z * (1.0 - delta / r))
-    } else {
-        *v
-    }
-}
-
-/// A segment out of contact springing back through its damper over one step.
-fn relaxed(flex: &super::objects::FlexRim, delta: f64, dt: f64) -> f64 {
-    let c = if dt > 0.0 { flex.c_segment / dt } else { 0.0 };
-    (delta * c / (flex.k_segment + c)).max(0.0)
+/// The end of the run of items from `i` that share `key` (the slice grouped by it).
+fn run_end<T, K: PartialEq>(items: &[T], i: usize, key: impl Fn(&T) -> K) -> usize {
+    let k = key(&items[i]);
+    i + 1 + items[i + 1..].iter().take_while(|x| key(x) == k).count()
 }
 
 /// Weight of the wheel-layer law for an element facing a terrain triangle with cos.
@@ -573,7 +559,7 @@ impl PcmTerrain {
     ) -> f64 {
         let n_e = pose_wo.rotation * obj.normals[a as usize];
         let tri = obj.mesh.triangles[a as usize];
-        let e = tri.map(|v| pose_wo * deflected(&obj.mesh.vertices[v as usize], delta));
+        let e = tri.map(|v| pose_wo * FlexRim::deflected(&obj.mesh.vertices[v as usize], delta));
         let mut f = 0.0;
         for c in group {
             let (_, m, b) = self.candidates[c];
@@ -612,10 +598,7 @@ impl PcmTerrain {
         let mut i = 0;
         while i < self.candidates.len() {
             let a = self.candidates[i].0;
-            let mut j = i + 1;
-            while j < self.candidates.len() && self.candidates[j].0 == a {
-                j += 1;
-            }
+            let j = run_end(&self.candidates, i, |c| c.0);
             self.flex_groups
                 .push((flex.triangle_segment[a as usize], i as u32, j as u32));
             i = j;
@@ -630,10 +613,7 @@ impl PcmTerrain {
         let mut g = 0;
         while g < self.flex_groups.len() {
             let seg = self.flex_groups[g].0;
-            let mut h = g + 1;
-            while h < self.flex_groups.len() && self.flex_groups[h].0 == seg {
-                h += 1;
-            }
+            let h = run_end(&self.flex_groups, g, |e| e.0);
             let force = |delta: f64| {
                 self.flex_groups[g..h]
                     .iter()
@@ -656,7 +636,7 @@ impl PcmTerrain {
                 deepest = deepest.max(d);
                 d
             } else {
-                relaxed(flex, prev, dt)
+                flex.relaxed(prev, dt)
             };
             self.flex[k][seg as usize] = d;
             g = h;
@@ -664,7 +644,7 @@ impl PcmTerrain {
         // segments without candidates spring back (damped)
         for s in 0..flex.segments {
             if !self.flex_groups.iter().any(|e| e.0 as usize == s) {
-                self.flex[k][s] = relaxed(flex, self.flex[k][s], dt);
+                self.flex[k][s] = flex.relaxed(self.flex[k][s], dt);
             }
         }
         deepest
@@ -767,10 +747,7 @@ impl ContactModel for PcmTerrain {
             let mut i = 0;
             while i < self.candidates.len() {
                 let a = self.candidates[i].0;
-                let mut j = i + 1;
-                while j < self.candidates.len() && self.candidates[j].0 == a {
-                    j += 1;
-                }
+                let j = run_end(&self.candidates, i, |c| c.0);
                 let group = i..j;
                 i = j;
                 let n_e = pose_wo.rotation * obj.normals[a as usize];
@@ -781,7 +758,8 @@ impl ContactModel for PcmTerrain {
                 let delta = obj.flex.as_ref().map_or(0.0, |f| {
                     self.flex[k][f.triangle_segment[a as usize] as usize]
                 });
-                let e = tri.map(|v| pose_wo * deflected(&obj.mesh.vertices[v as usize], delta));
+                let e = tri
+                    .map(|v| pose_wo * FlexRim::deflected(&obj.mesh.vertices[v as usize], delta));
                 let mut s = ElementSums::ZERO;
                 for c in group {
                     let (_, m, b) = self.candidates[c];

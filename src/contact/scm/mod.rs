@@ -381,8 +381,7 @@ fn flex_soil(
     // segments with no contact spring back (damped)
     for k in 0..s {
         if !o.flex_nodes.iter().any(|e| e.0 as usize == k) {
-            let c = if dt > 0.0 { flex.c_segment / dt } else { 0.0 };
-            o.flex_delta[k] = (c * o.flex_delta[k] / (flex.k_segment + c)).max(0.0);
+            o.flex_delta[k] = flex.relaxed(o.flex_delta[k], dt);
         }
     }
     for &(seg, q, cos, _) in &o.flex_nodes {
