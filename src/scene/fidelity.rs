@@ -19,15 +19,38 @@ pub struct Resolution {
     pub warnings: Vec<String>,
 }
 
+/// The grouser figures the grid spacing depends on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GrouserSpacing {
+    /// Grouser thickness t (m).
+    pub thickness: f64,
+    /// Grouser height (m), from the rim to the tip.
+    pub height: f64,
+    /// Number of grousers around the rim.
+    pub count: u32,
+}
+
+/// Smallest distance of the grouser pitch in grid spacings, p/h, from a whole number that the
+/// default grid keeps. A grid commensurate with the pitch (p/h a whole number) puts every
+/// grouser of the patch at the same phase against the nodes, so their coverage errors add
+/// instead of averaging out: the grousered single wheel of the wheels tests (r 0.25 m, 16
+/// grousers of 8 mm, mss-d, s = 0.7) pulls 155–166 N at p/h = 12.9, 14, 17.0 and 20, and
+/// 147–150 N at p/h = 14.3, 14.5, 15.7, 19.5, 19.8, 26.5 and 38.8 (the converged value is
+/// about 148 N).
+pub const PITCH_CLEARANCE: f64 = 0.25;
+
 /// Normal-preset grid spacing for a wheel of radius r and width b: about b/15 and r/20 (a
 /// contact patch of 15 × 10 nodes or more), no coarser than the grouser thickness t and a
 /// quarter of the grouser pitch p where the wheel has grousers (every tip covers a node
 /// row: grousers do not flicker in and out of contact), adjusted so the width is an odd
-/// number of spacings — a wheel centred on a node row then covers exactly its width.
-pub fn wheel_grid_spacing(r: f64, b: f64, grousers: Option<(f64, f64)>, factor: f64) -> f64 {
+/// number of spacings — a wheel centred on a node row then covers exactly its width — and,
+/// with grousers, so the tip pitch is at least [`PITCH_CLEARANCE`] spacings from a whole
+/// number of them (the next odd counts are tried).
+pub fn wheel_grid_spacing(r: f64, b: f64, grousers: Option<GrouserSpacing>, factor: f64) -> f64 {
     let mut target = (b / 15.0).min(r / 20.0);
-    if let Some((t, p)) = grousers {
-        target = target.min(t).min(p / 4.0);
+    let pitch = grousers.map(|g| (std::f64::consts::TAU / g.count.max(1) as f64, g));
+    if let Some((angle, g)) = pitch {
+        target = target.min(g.thickness).min(angle * r / 4.0);
     }
     let target = factor * target;
     // grousers bound the spacing from above; a plain wheel takes the nearest count
@@ -39,6 +62,18 @@ pub fn wheel_grid_spacing(r: f64, b: f64, grousers: Option<(f64, f64)>, factor: 
     let mut n = n.max(3.0) as u64;
     if n.is_multiple_of(2) {
         n += 1;
+    }
+    if let Some((angle, g)) = pitch {
+        let tip_pitch = angle * (r + g.height);
+        let clear = |n: u64| {
+            let ratio = tip_pitch * n as f64 / b;
+            (ratio - ratio.round()).abs() >= PITCH_CLEARANCE
+        };
+        // p/h moves by 2p/b per step of two: a few steps find a clear count unless the
+        // pitch is nearly a multiple of b/2 (then the first count is kept)
+        if let Some(m) = (0..8).map(|k| n + 2 * k).find(|&m| clear(m)) {
+            n = m;
+        }
     }
     b / n as f64
 }
@@ -66,10 +101,15 @@ pub fn resolve(model: &Model, scene: &Scene) -> Resolution {
                 // the coarse preset is for screening whole rovers: it keeps the rim's
                 // spacing and warns that the grousers are not resolved (below)
                 let resolve_grousers = !matches!(scene.fidelity.preset, super::Preset::Coarse);
-                let grousers = w.params.grousers.filter(|_| resolve_grousers).map(|g| {
-                    let pitch = std::f64::consts::TAU * w.params.radius / g.count as f64;
-                    (g.thickness, pitch)
-                });
+                let grousers =
+                    w.params
+                        .grousers
+                        .filter(|_| resolve_grousers)
+                        .map(|g| GrouserSpacing {
+                            thickness: g.thickness,
+                            height: g.height,
+                            count: g.count,
+                        });
                 wheel_grid_spacing(w.params.radius, w.params.width, grousers, f)
             })
             .fold(f64::INFINITY, f64::min)
@@ -115,5 +155,40 @@ pub fn resolve(model: &Model, scene: &Scene) -> Resolution {
         dt: scene.fidelity.dt.unwrap_or(5e-4 * f),
         vertex_spacing,
         warnings,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_grousered_grid_is_odd_across_the_width_and_clear_of_the_pitch() {
+        let g = GrouserSpacing {
+            thickness: 0.008,
+            height: 0.01,
+            count: 16,
+        };
+        let (r, b) = (0.25, 0.15);
+        let tip_pitch = std::f64::consts::TAU * (r + g.height) / 16.0;
+        for factor in [1.0, 0.5, 0.25] {
+            let h = wheel_grid_spacing(r, b, Some(g), factor);
+            let n = (b / h).round();
+            assert!(
+                (b / h - n).abs() < 1e-9 && n as u64 % 2 == 1,
+                "{b} / {h} = {}",
+                b / h
+            );
+            assert!(h <= factor * g.thickness, "h {h} above the thickness");
+            let ratio = tip_pitch / h;
+            assert!(
+                (ratio - ratio.round()).abs() >= PITCH_CLEARANCE,
+                "factor {factor}: p/h = {ratio:.3} within {PITCH_CLEARANCE} of a whole number"
+            );
+        }
+        // the first odd count (19, p/h = 12.93) is commensurate and skipped: 21 (p/h = 14.29)
+        assert!((b / wheel_grid_spacing(r, b, Some(g), 1.0) - 21.0).abs() < 1e-9);
+        // a plain wheel keeps its nearest odd count
+        assert!((b / wheel_grid_spacing(r, b, None, 1.0) - 15.0).abs() < 1e-9);
     }
 }
