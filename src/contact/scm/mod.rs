@@ -27,7 +27,7 @@ use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vecto
 
 use self::patch::Patch;
 use self::pressure::{GammaScratch, PressureLaw, gamma_exponent, gamma_patch, gamma_sharpening};
-use self::raster::{NO_HIT, Window, rasterise};
+use self::raster::{NO_HIT, Window, rasterise_posed};
 use self::shear::ShearLaw;
 use self::soil_flow::{FlowCounters, NodeFlow};
 use super::{ContactModel, ContactObject, ObjectForce};
@@ -114,13 +114,23 @@ struct ObjScratch {
     gamma_cache: GammaCache,
     flow: Vec<NodeFlow>,
     dep: Vec<f64>,
-    border: Vec<(usize, f64, f64)>,
-    weights: Vec<f64>,
+    border: soil_flow::Border,
     /// Slip of the object (wheels), for slip-sinkage.
     slip: f64,
     /// Flexible rim: deflection of each segment (m), and scratch.
     flex_delta: Vec<f64>,
     flex_nodes: Vec<(u16, u32, f64, f64)>,
+    flex_sorted: Vec<(u16, u32, f64, f64)>,
+    flex_start: Vec<u32>,
+    flex_touched: Vec<bool>,
+    /// Per patch: Bekker stiffness k_c/b_eff + k_phi, and a sum (scratch).
+    patch_k: Vec<f64>,
+    patch_sum: Vec<f64>,
+    /// Mesh vertices posed in the base frame this step (those of the candidates), and the
+    /// pass that posed each (`vert_pass[v] == pass`).
+    verts_b: Vec<Point3<f64>>,
+    vert_pass: Vec<u32>,
+    pass: u32,
 }
 
 /// The last γ field computed for an object, carried over while the patch barely moves.
@@ -228,6 +238,19 @@ impl ScmContact {
                 self.counters.skipped_objects += 1;
                 continue;
             }
+            // pose each vertex of the candidates once (a vertex is shared by ~6 triangles)
+            let nv = obj.mesh.vertices.len();
+            if o.verts_b.len() != nv {
+                o.verts_b.clear();
+                o.verts_b.resize(nv, Point3::origin());
+                o.vert_pass.clear();
+                o.vert_pass.resize(nv, 0);
+            }
+            o.pass = o.pass.wrapping_add(1);
+            if o.pass == 0 {
+                o.vert_pass.fill(0);
+                o.pass = 1;
+            }
             let (mut xmin, mut xmax, mut ymin, mut ymax) = (
                 f64::INFINITY,
                 f64::NEG_INFINITY,
@@ -236,7 +259,13 @@ impl ScmContact {
             );
             for &t in &o.candidates {
                 for &v in &obj.mesh.triangles[t as usize] {
-                    let p = pose_bo * obj.mesh.vertices[v as usize];
+                    let v = v as usize;
+                    if o.vert_pass[v] == o.pass {
+                        continue;
+                    }
+                    o.vert_pass[v] = o.pass;
+                    let p = pose_bo * obj.mesh.vertices[v];
+                    o.verts_b[v] = p;
                     xmin = xmin.min(p.x);
                     xmax = xmax.max(p.x);
                     ymin = ymin.min(p.y);
@@ -260,9 +289,9 @@ impl ScmContact {
             o.z.resize(n, f64::INFINITY);
             o.tri.clear();
             o.tri.resize(n, NO_HIT);
-            rasterise(
+            rasterise_posed(
                 &obj.mesh,
-                &obj.mesh.vertices,
+                &o.verts_b,
                 &obj.normals,
                 &o.candidates,
                 &pose_bo,
@@ -336,20 +365,37 @@ fn flex_soil(
     }
     // (segment, node, cos of the facet tilt, vertical velocity) of every node the rim covers
     o.flex_nodes.clear();
-    for q in 0..o.win.len() {
+    for (q, i, j) in o.win.nodes() {
         let t = o.tri[q];
         if t == NO_HIT {
             continue;
         }
         let n_w = pose_wo.rotation * obj.normals[t as usize];
         let cos = (-n_w.dot(n_base)).max(COS_75);
-        let (i, j) = o.win.node(q);
         let x_w = Point3::from(rot_wb * Vector3::new(i as f64 * h, j as f64 * h, o.z[q]));
         let v_n = kin.point_velocity(obj.body, &x_w).dot(n_base);
         o.flex_nodes
             .push((flex.triangle_segment[t as usize], q as u32, cos, v_n));
     }
-    o.flex_nodes.sort_unstable_by_key(|e| (e.0, e.1));
+    // by segment, then node: a counting sort (the nodes came in node order)
+    o.flex_start.clear();
+    o.flex_start.resize(s + 1, 0);
+    for e in &o.flex_nodes {
+        o.flex_start[e.0 as usize + 1] += 1;
+    }
+    for k in 0..s {
+        o.flex_start[k + 1] += o.flex_start[k];
+    }
+    o.flex_sorted.clear();
+    o.flex_sorted.resize(o.flex_nodes.len(), (0, 0, 0.0, 0.0));
+    for e in &o.flex_nodes {
+        let at = &mut o.flex_start[e.0 as usize];
+        o.flex_sorted[*at as usize] = *e;
+        *at += 1;
+    }
+    std::mem::swap(&mut o.flex_nodes, &mut o.flex_sorted);
+    o.flex_touched.clear();
+    o.flex_touched.resize(s, false);
     let mut a = 0;
     while a < o.flex_nodes.len() {
         let seg = o.flex_nodes[a].0;
@@ -376,11 +422,12 @@ fn flex_soil(
         let prev = o.flex_delta[seg as usize];
         let (d, _) = flex.solve_segment(prev, dt, force);
         o.flex_delta[seg as usize] = d;
+        o.flex_touched[seg as usize] = true;
         a = b;
     }
     // segments with no contact spring back (damped)
     for k in 0..s {
-        if !o.flex_nodes.iter().any(|e| e.0 as usize == k) {
+        if !o.flex_touched[k] {
             o.flex_delta[k] = flex.relaxed(o.flex_delta[k], dt);
         }
     }
@@ -551,11 +598,10 @@ impl ContactModel for ScmContact {
             o.patches.clear();
             o.patches.resize(np, Patch::default());
             let (mut xmin, mut xmax, mut ymin, mut ymax) = (i64::MAX, i64::MIN, i64::MAX, i64::MIN);
-            for q in 0..n {
+            for (q, i, j) in o.win.nodes() {
                 let l = o.label[q];
                 if l != u32::MAX {
                     o.patches[l as usize].nodes += 1;
-                    let (i, j) = o.win.node(q);
                     xmin = xmin.min(i);
                     xmax = xmax.max(i);
                     ymin = ymin.min(j);
@@ -594,13 +640,18 @@ impl ContactModel for ScmContact {
                     _ => {}
                 }
             }
+            // Bekker stiffness k_c/b_eff + k_phi of each patch
+            o.patch_k.clear();
+            o.patch_k.extend(
+                o.patches
+                    .iter()
+                    .map(|p| (soil.k_c / p.b_eff + soil.k_phi).max(0.0)),
+            );
             // mean Bekker pressure with γ = 1 per patch (the γ exponent needs it)
             for q in 0..n {
                 let l = o.label[q];
                 if l != u32::MAX {
-                    let p = &mut o.patches[l as usize];
-                    let kb = (soil.k_c / p.b_eff + soil.k_phi).max(0.0);
-                    p.mean_pressure += kb * o.zn[q];
+                    o.patches[l as usize].mean_pressure += o.patch_k[l as usize] * o.zn[q];
                 }
             }
             let tb = Instant::now();
@@ -612,9 +663,8 @@ impl ContactModel for ScmContact {
                 // more than `gamma_refresh` grid spacings or changed size, else carry the
                 // last field over by node and renormalise (the mean stays exactly 1)
                 let (mut cx, mut cy) = (0.0, 0.0);
-                for q in 0..n {
+                for (q, i, j) in o.win.nodes() {
                     if o.label[q] != u32::MAX {
-                        let (i, j) = o.win.node(q);
                         cx += i as f64;
                         cy += j as f64;
                     }
@@ -630,9 +680,8 @@ impl ContactModel for ScmContact {
                     && (total - c.nodes as f64).abs() <= 0.02 * c.nodes as f64 + 1.0;
                 if reuse {
                     counters.gamma_reused += 1;
-                    for q in 0..n {
+                    for (q, i, j) in o.win.nodes() {
                         if o.label[q] != u32::MAX {
-                            let (i, j) = o.win.node(q);
                             o.gamma[q] = if c.win.contains(i, j) {
                                 let v = c.values[c.win.index(i, j)];
                                 if v > 0.0 { v } else { 1.0 }
@@ -641,20 +690,24 @@ impl ContactModel for ScmContact {
                             };
                         }
                     }
-                    // mean exactly 1 per patch
-                    for (pi, p) in o.patches.iter().enumerate() {
-                        let mut sum = 0.0;
-                        for q in 0..n {
-                            if o.label[q] == pi as u32 {
-                                sum += o.gamma[q];
-                            }
+                    // mean exactly 1 per patch (one pass for the sums, one for the division)
+                    o.patch_sum.clear();
+                    o.patch_sum.resize(o.patches.len(), 0.0);
+                    for q in 0..n {
+                        let l = o.label[q];
+                        if l != u32::MAX {
+                            o.patch_sum[l as usize] += o.gamma[q];
                         }
-                        let m = sum / p.nodes.max(1) as f64;
-                        if m > 0.0 {
-                            for q in 0..n {
-                                if o.label[q] == pi as u32 {
-                                    o.gamma[q] /= m;
-                                }
+                    }
+                    for (sum, p) in o.patch_sum.iter_mut().zip(&o.patches) {
+                        *sum /= p.nodes.max(1) as f64;
+                    }
+                    for q in 0..n {
+                        let l = o.label[q];
+                        if l != u32::MAX {
+                            let m = o.patch_sum[l as usize];
+                            if m > 0.0 {
+                                o.gamma[q] /= m;
                             }
                         }
                     }
@@ -724,21 +777,19 @@ impl ContactModel for ScmContact {
             let mut max_sinkage: f64 = 0.0;
             let mut normal_force = 0.0;
             let mut dissipated = 0.0;
-            for q in 0..n {
+            for (q, i, j) in o.win.nodes() {
                 let l = o.label[q];
                 if l == u32::MAX {
                     continue;
                 }
-                let p = &o.patches[l as usize];
                 let node = o.nodes[q];
-                let (i, j) = o.win.node(q);
                 let z_obj = o.z[q];
                 let z = node.z_ref - z_obj;
                 let n_w = pose_wo.rotation * obj.normals[o.tri[q] as usize];
                 let x_w = Point3::from(rot_wb * Vector3::new(i as f64 * h, j as f64 * h, z_obj));
                 let v = kin.point_velocity(obj.body, &x_w);
                 let v_n = v.dot(&n_base);
-                let kb = (soil.k_c / p.b_eff + soil.k_phi).max(0.0);
+                let kb = o.patch_k[l as usize];
                 let s = law.stress_with(z, o.zn[q], node.z_p, node.sigma_y, o.gamma[q] * kb, v_n);
                 if s.yielded {
                     counters.yielded_nodes += 1;
@@ -831,12 +882,11 @@ impl ContactModel for ScmContact {
                 let pose_ow = pose_wo.inverse();
                 let up_o = pose_ow.rotation * n_base;
                 let strength = shear_law.strength(0.0).max(0.0);
-                for q in 0..n {
+                for (q, i, j) in o.win.nodes() {
                     if o.label[q] != u32::MAX {
                         continue;
                     }
                     let node = o.nodes[q];
-                    let (i, j) = o.win.node(q);
                     let top_w =
                         Point3::from(rot_wb * Vector3::new(i as f64 * h, j as f64 * h, node.z_ref));
                     let Some((t_in, t_out, x_o)) = env.crossing(&(pose_ow * top_w), &up_o) else {
@@ -934,7 +984,6 @@ impl ContactModel for ScmContact {
                     &mut o.next,
                     &o.flow,
                     &mut o.border,
-                    &mut o.weights,
                     &mut o.dep,
                     &mut self.flow,
                 );

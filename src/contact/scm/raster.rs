@@ -59,6 +59,16 @@ impl Window {
         )
     }
 
+    /// Every node as (dense index, i, j) in dense order (no division per node, unlike
+    /// [`Window::node`]).
+    #[inline]
+    pub fn nodes(&self) -> impl Iterator<Item = (usize, i64, i64)> + use<> {
+        let (i0, j0, ni) = (self.i0, self.j0, self.ni);
+        (0..self.nj).flat_map(move |lj| {
+            (0..ni).map(move |li| (lj * ni + li, i0 + li as i64, j0 + lj as i64))
+        })
+    }
+
     pub fn contains(&self, i: i64, j: i64) -> bool {
         i >= self.i0 && j >= self.j0 && i < self.i0 + self.ni as i64 && j < self.j0 + self.nj as i64
     }
@@ -77,6 +87,8 @@ impl Window {
 /// Rasterise the downward-facing triangles `candidates` of `mesh` (object frame, posed in the
 /// base frame by `pose_bo`) into `z` and `tri` (dense over `win`, filled by the caller with
 /// +inf and [`NO_HIT`]). `normals` are the triangles' outward object-frame normals.
+/// Allocates the posed vertices (for tests and tools; the SCM's step poses them itself and
+/// calls [`rasterise_posed`]).
 #[allow(clippy::too_many_arguments)]
 pub fn rasterise(
     mesh: &TriMesh,
@@ -89,18 +101,65 @@ pub fn rasterise(
     z: &mut [f64],
     tri: &mut [u32],
 ) {
+    let verts_b: Vec<Point3<f64>> = vertices_o.iter().map(|v| pose_bo * v).collect();
+    rasterise_posed(mesh, &verts_b, normals, candidates, pose_bo, h, win, z, tri);
+}
+
+/// [`rasterise`] with the vertices already in the base frame: `verts_b[v]` = `pose_bo` ·
+/// vertex v for every vertex of the candidates (a vertex is shared by about six triangles,
+/// so the step poses each once). Cheap rejections come first: the facing from one row of
+/// the rotation matrix (the quaternion's own normal decides near the threshold) and triangles
+/// whose bounding box holds no node row or column (most facets are smaller than h).
+#[allow(clippy::too_many_arguments)]
+pub fn rasterise_posed(
+    mesh: &TriMesh,
+    verts_b: &[Point3<f64>],
+    normals: &[Vector3<f64>],
+    candidates: &[u32],
+    pose_bo: &Isometry3<f64>,
+    h: f64,
+    win: &Window,
+    z: &mut [f64],
+    tri: &mut [u32],
+) {
     let inv_h = 1.0 / h;
     let (i_lo, j_lo) = (win.i0, win.j0);
     let (i_hi, j_hi) = (win.i0 + win.ni as i64 - 1, win.j0 + win.nj as i64 - 1);
+    let r = pose_bo.rotation.to_rotation_matrix();
+    let rz = r.matrix().row(2).transpose();
     for &t in candidates {
-        let n_b = pose_bo.rotation * normals[t as usize];
-        if n_b.z >= -1e-12 {
+        let n_o = &normals[t as usize];
+        // the matrix row and the quaternion agree to ~1e-16: above the margin the quaternion's
+        // normal would fail `n_b.z < -1e-12` too
+        if rz.dot(n_o) > -1e-12 + 1e-14 {
             continue;
         }
         let [ia, ib, ic] = mesh.triangles[t as usize];
-        let a = pose_bo * vertices_o[ia as usize];
-        let b = pose_bo * vertices_o[ib as usize];
-        let c = pose_bo * vertices_o[ic as usize];
+        let (a, b, c) = (
+            verts_b[ia as usize],
+            verts_b[ib as usize],
+            verts_b[ic as usize],
+        );
+        let ymin = a.y.min(b.y).min(c.y);
+        let ymax = a.y.max(b.y).max(c.y);
+        // half-open fill rule, [ymin, ymax) × [x_left, x_right): abutting triangles (and a
+        // shape whose edge runs through a node row) claim each node exactly once
+        let ja0 = ceil_i(ymin * inv_h).max(j_lo);
+        let ja1 = (ceil_i(ymax * inv_h) - 1).min(j_hi);
+        if ja0 > ja1 {
+            continue;
+        }
+        // no node column in the x-range (a row's ends are interpolated along the edges and may
+        // overshoot the corners by round-off: the margin of 1e-6 node keeps this test exact)
+        let xmin = a.x.min(b.x).min(c.x);
+        let xmax = a.x.max(b.x).max(c.x);
+        if ceil_i(xmin * inv_h - 1e-6).max(i_lo) > (ceil_i(xmax * inv_h + 1e-6) - 1).min(i_hi) {
+            continue;
+        }
+        let n_b = pose_bo.rotation * n_o;
+        if n_b.z >= -1e-12 {
+            continue;
+        }
         // twice the signed projected area
         let area2 = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
         if area2.abs() < 1e-20 {
@@ -108,12 +167,6 @@ pub fn rasterise(
         }
         // the facet's plane: z = z_a − (n_x (x − x_a) + n_y (y − y_a)) / n_z
         let (gx, gy) = (-n_b.x / n_b.z, -n_b.y / n_b.z);
-        let ymin = a.y.min(b.y).min(c.y);
-        let ymax = a.y.max(b.y).max(c.y);
-        // half-open fill rule, [ymin, ymax) × [x_left, x_right): abutting triangles (and a
-        // shape whose edge runs through a node row) claim each node exactly once
-        let ja0 = ceil_i(ymin * inv_h).max(j_lo);
-        let ja1 = (ceil_i(ymax * inv_h) - 1).min(j_hi);
         // the sloped edges as (y_lo, y_hi, x at y_lo, dx/dy): one division per edge, not per
         // row; a (near-)horizontal edge bounds its own row by its two end points
         let mut edges = [(0.0, 0.0, 0.0, 0.0); 3];

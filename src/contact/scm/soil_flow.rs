@@ -72,43 +72,67 @@ pub struct NodeFlow {
     pub failure_slip: f64,
 }
 
+/// The border nodes of a window's contact patches (nodes out of contact touching a contact
+/// node), as plain arrays so that the weight loop of [`spread`] vectorises.
+#[derive(Debug, Clone, Default)]
+pub struct Border {
+    /// Dense window index of each border node.
+    node: Vec<usize>,
+    /// Its window-local coordinates (node units).
+    x: Vec<f64>,
+    y: Vec<f64>,
+    /// One weight per border node (scratch of [`spread`]).
+    w: Vec<f64>,
+}
+
+impl Border {
+    fn clear(&mut self) {
+        self.node.clear();
+        self.x.clear();
+        self.y.clear();
+    }
+
+    fn push(&mut self, k: usize, li: usize, lj: usize) {
+        self.node.push(k);
+        self.x.push(li as f64);
+        self.y.push(lj as f64);
+    }
+}
+
 /// Spread `volume` over the border nodes ahead of direction `dir` (unit, base plane) from
-/// node `from`, adding heights to `dep` (dense over the window); `w` is scratch (one weight
-/// per border node). The weight cos θ / d is (Δr · dir) / |Δr|²: no square roots. Returns the
-/// volume placed (0 when no border node lies ahead).
-#[allow(clippy::too_many_arguments)]
+/// node `from`, adding heights to `dep` (dense over the window). The weight cos θ / d is
+/// (Δr · dir) / |Δr|²: no square roots. Returns the volume placed (0 when no border node
+/// lies ahead).
 fn spread(
     win: &Window,
     h: f64,
-    border: &[(usize, f64, f64)],
+    border: &mut Border,
     from: usize,
     dir: [f64; 2],
     volume: f64,
-    w: &mut Vec<f64>,
     dep: &mut [f64],
 ) -> f64 {
     let (fi, fj) = ((from % win.ni) as f64, (from / win.ni) as f64);
-    w.clear();
-    let mut wsum = 0.0;
-    for &(_, bx, by) in border {
+    let n = border.node.len();
+    let w = &mut border.w[..n];
+    // branch-free (a border node is never `from`, so |Δr|² ≥ 1): the loop vectorises
+    for ((w, &bx), &by) in w.iter_mut().zip(&border.x[..n]).zip(&border.y[..n]) {
         let (dx, dy) = (bx - fi, by - fj);
         let along = dx * dir[0] + dy * dir[1];
-        let x = if along > 0.0 {
-            along / (dx * dx + dy * dy)
-        } else {
-            0.0
-        };
-        w.push(x);
+        let ahead = if along > 0.0 { along } else { 0.0 };
+        *w = ahead / (dx * dx + dy * dy);
+    }
+    let mut wsum = 0.0;
+    for &x in w.iter() {
         wsum += x;
     }
     if wsum <= 0.0 {
         return 0.0;
     }
     let scale = volume / (h * h) / wsum;
-    for (&(b, _, _), &x) in border.iter().zip(w.iter()) {
-        if x > 0.0 {
-            dep[b] += scale * x;
-        }
+    // a zero weight adds +0.0 (dep holds no −0.0): the same sums as skipping it
+    for (&b, &x) in border.node[..n].iter().zip(w.iter()) {
+        dep[b] += scale * x;
     }
     volume
 }
@@ -129,8 +153,7 @@ pub fn displace(
     nodes: &[Node],
     next: &mut [Node],
     flow: &[NodeFlow],
-    border: &mut Vec<(usize, f64, f64)>,
-    weights: &mut Vec<f64>,
+    border: &mut Border,
     dep: &mut [f64],
     c: &mut FlowCounters,
 ) {
@@ -139,22 +162,23 @@ pub fn displace(
     }
     // border: nodes out of contact touching a contact node (8-neighbourhood)
     border.clear();
-    let (ni, nj) = (win.ni as i64, win.nj as i64);
-    for k in 0..win.len() {
-        if contact[k] {
-            continue;
-        }
-        let (li, lj) = ((k % win.ni) as i64, (k / win.ni) as i64);
-        let touches = (-1..=1).any(|dj| {
-            (-1..=1).any(|di| {
-                let (a, b) = (li + di, lj + dj);
-                a >= 0 && b >= 0 && a < ni && b < nj && contact[(b * ni + a) as usize]
-            })
-        });
-        if touches {
-            border.push((k, li as f64, lj as f64));
+    let (ni, nj) = (win.ni, win.nj);
+    for lj in 0..nj {
+        let (b0, b1) = (lj.saturating_sub(1), (lj + 1).min(nj - 1));
+        for li in 0..ni {
+            let k = lj * ni + li;
+            if contact[k] {
+                continue;
+            }
+            let (a0, a1) = (li.saturating_sub(1), (li + 1).min(ni - 1));
+            let touches = (b0..=b1).any(|b| contact[b * ni + a0..=b * ni + a1].contains(&true));
+            if touches {
+                border.push(k, li, lj);
+            }
         }
     }
+    border.w.clear();
+    border.w.resize(border.node.len(), 0.0);
     let (mut displaced, mut compacted, mut deposited) = (0.0, 0.0, 0.0);
     for k in 0..win.len() {
         if !contact[k] {
@@ -172,16 +196,7 @@ pub fn displace(
             } else {
                 let dvh = dv * vh2 / v2;
                 let vhn = vh2.sqrt();
-                let placed = spread(
-                    win,
-                    h,
-                    border,
-                    k,
-                    [v[0] / vhn, v[1] / vhn],
-                    dvh,
-                    weights,
-                    dep,
-                );
+                let placed = spread(win, h, border, k, [v[0] / vhn, v[1] / vhn], dvh, dep);
                 deposited += placed;
                 compacted += dv - placed;
                 if placed == 0.0 {
@@ -200,16 +215,7 @@ pub fn displace(
             if layer > 0.0 && vh2 > 0.0 {
                 let vhn = vh2.sqrt();
                 let vol = layer * h * h;
-                let placed = spread(
-                    win,
-                    h,
-                    border,
-                    k,
-                    [v[0] / vhn, v[1] / vhn],
-                    vol,
-                    weights,
-                    dep,
-                );
+                let placed = spread(win, h, border, k, [v[0] / vhn, v[1] / vhn], vol, dep);
                 if placed > 0.0 {
                     next[k].z_ref -= layer;
                     c.excavated += placed;
@@ -239,14 +245,19 @@ pub fn erode(
 ) {
     grid.read_window(win.i0, win.j0, win.ni, win.nj, scratch);
     let (ni, nj) = (win.ni, win.nj);
-    let node_xy = |k: usize| ((k % ni) as f64 * h, (k / ni) as f64 * h);
-    // height against gravity of a node's surface
-    let height = |n: &Node, k: usize| {
-        let (x, y) = node_xy(k);
+    // height against gravity of the surface of local node (li, lj)
+    let height = |n: &Node, li: usize, lj: usize| {
+        let (x, y) = (li as f64 * h, lj as f64 * h);
         x * up_b[0] + y * up_b[1] + (n.z_ref - n.z_p) * up_b[2]
     };
     // neighbour offsets: east, north, north-east, north-west
     let pairs: [(i64, i64); 4] = [(1, 0), (0, 1), (1, 1), (-1, 1)];
+    // horizontal distance of each pair: the node offset without its component along up
+    let runs = pairs.map(|(di, dj)| {
+        let (dx, dy) = (di as f64 * h, dj as f64 * h);
+        let along = dx * up_b[0] + dy * up_b[1];
+        (dx * dx + dy * dy - along * along).max(1e-24).sqrt()
+    });
     let mut moved_total = 0.0;
     let mut residual = 0.0_f64;
     let mut sweeps = 0;
@@ -254,47 +265,49 @@ pub fn erode(
         sweeps += 1;
         residual = 0.0_f64;
         let mut moved = 0.0;
-        for k in 0..scratch.len() {
-            let (li, lj) = ((k % ni) as i64, (k / ni) as i64);
-            for &(di, dj) in &pairs {
-                let (a, b) = (li + di, lj + dj);
-                if a < 0 || b < 0 || a >= ni as i64 || b >= nj as i64 {
+        for lj in 0..nj {
+            for li in 0..ni {
+                let k = lj * ni + li;
+                // a node held by an object this step takes part in no pair
+                if scratch[k].stamp == step {
                     continue;
                 }
-                let m = (b as usize) * ni + a as usize;
-                // only material above z0 moves: a pair with none on either side is settled
-                if (scratch[k].z_ref <= scratch[k].z0 && scratch[m].z_ref <= scratch[m].z0)
-                    || scratch[k].stamp == step
-                    || scratch[m].stamp == step
-                {
-                    continue;
+                for (&(di, dj), &run) in pairs.iter().zip(&runs) {
+                    let (a, b) = (li as i64 + di, lj + dj as usize);
+                    if a < 0 || b >= nj || a >= ni as i64 {
+                        continue;
+                    }
+                    let a = a as usize;
+                    let m = b * ni + a;
+                    // only material above z0 moves: a pair with none on either side is settled
+                    if (scratch[k].z_ref <= scratch[k].z0 && scratch[m].z_ref <= scratch[m].z0)
+                        || scratch[m].stamp == step
+                    {
+                        continue;
+                    }
+                    let (hk, hm) = (height(&scratch[k], li, lj), height(&scratch[m], a, b));
+                    let (up, lo, dh) = if hk >= hm {
+                        (k, m, hk - hm)
+                    } else {
+                        (m, k, hm - hk)
+                    };
+                    let excess = dh - tan_psi * run;
+                    let material = scratch[up].z_ref - scratch[up].z0;
+                    if excess <= 0.0 || material <= 0.0 {
+                        continue;
+                    }
+                    // moving half the excess levels the pair; never more than the material
+                    // above z0 (a pair whose upper node gives all it holds is settled: it
+                    // counts no residual)
+                    let level = 0.5 * excess / up_b[2].max(1e-6);
+                    if level < material {
+                        residual = residual.max(excess / run);
+                    }
+                    let t = level.min(material);
+                    scratch[up].z_ref -= t;
+                    scratch[lo].z_ref += t;
+                    moved += t * h * h;
                 }
-                let (hk, hm) = (height(&scratch[k], k), height(&scratch[m], m));
-                let (up, lo, dh) = if hk >= hm {
-                    (k, m, hk - hm)
-                } else {
-                    (m, k, hm - hk)
-                };
-                // horizontal distance: the node offset without its component along up
-                let (dx, dy) = (di as f64 * h, dj as f64 * h);
-                let along = dx * up_b[0] + dy * up_b[1];
-                let run = (dx * dx + dy * dy - along * along).max(1e-24).sqrt();
-                let excess = dh - tan_psi * run;
-                let material = scratch[up].z_ref - scratch[up].z0;
-                if excess <= 0.0 || material <= 0.0 {
-                    continue;
-                }
-                // moving half the excess levels the pair; never more than the material above
-                // z0 (a pair whose upper node gives all it holds is settled: it counts no
-                // residual)
-                let level = 0.5 * excess / up_b[2].max(1e-6);
-                if level < material {
-                    residual = residual.max(excess / run);
-                }
-                let t = level.min(material);
-                scratch[up].z_ref -= t;
-                scratch[lo].z_ref += t;
-                moved += t * h * h;
             }
         }
         moved_total += moved;
