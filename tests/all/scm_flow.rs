@@ -180,7 +180,7 @@ fn a_base_slope_steeper_than_repose_does_not_avalanche() {
     };
     let up = grid.rot_wb().inverse() * nalgebra::Vector3::z();
     let mut c = FlowCounters::default();
-    let mut scratch = Vec::new();
+    let mut scratch = Default::default();
     for _ in 0..20 {
         erode(
             &mut grid,

@@ -176,7 +176,7 @@ pub struct ScmContact {
     /// Soil-flow bookkeeping.
     pub flow: FlowCounters,
     dt: f64,
-    erosion_scratch: Vec<Node>,
+    erosion_scratch: soil_flow::ErosionScratch,
 }
 
 impl ScmContact {
@@ -206,7 +206,7 @@ impl ScmContact {
             state: vec![ObjectSoilState::default(); objects],
             flow: FlowCounters::default(),
             dt: 0.0,
-            erosion_scratch: Vec::new(),
+            erosion_scratch: Default::default(),
         }
     }
 

@@ -42,32 +42,33 @@ pub fn label(win: &Window, contact: &[bool], label: &mut [u32], stack: &mut Vec<
     for l in label.iter_mut() {
         *l = u32::MAX;
     }
-    let (ni, nj) = (win.ni as i64, win.nj as i64);
+    // stack entries pack the node as lj << HALF | li (no division per visited node)
+    const HALF: u32 = usize::BITS / 2;
+    let (ni, nj) = (win.ni, win.nj);
     let mut n = 0u32;
-    for start in 0..win.len() {
-        if !contact[start] || label[start] != u32::MAX {
-            continue;
-        }
-        label[start] = n;
-        stack.clear();
-        stack.push(start);
-        while let Some(k) = stack.pop() {
-            let (li, lj) = ((k % win.ni) as i64, (k / win.ni) as i64);
-            for dj in -1..=1 {
-                for di in -1..=1 {
-                    let (a, b) = (li + di, lj + dj);
-                    if a < 0 || b < 0 || a >= ni || b >= nj {
-                        continue;
-                    }
-                    let q = (b * ni + a) as usize;
-                    if contact[q] && label[q] == u32::MAX {
-                        label[q] = n;
-                        stack.push(q);
+    for sj in 0..nj {
+        for si in 0..ni {
+            let start = sj * ni + si;
+            if !contact[start] || label[start] != u32::MAX {
+                continue;
+            }
+            label[start] = n;
+            stack.clear();
+            stack.push(sj << HALF | si);
+            while let Some(e) = stack.pop() {
+                let (li, lj) = (e & ((1 << HALF) - 1), e >> HALF);
+                for b in lj.saturating_sub(1)..=(lj + 1).min(nj - 1) {
+                    for a in li.saturating_sub(1)..=(li + 1).min(ni - 1) {
+                        let q = b * ni + a;
+                        if contact[q] && label[q] == u32::MAX {
+                            label[q] = n;
+                            stack.push(b << HALF | a);
+                        }
                     }
                 }
             }
+            n += 1;
         }
-        n += 1;
     }
     n as usize
 }

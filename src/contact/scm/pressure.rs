@@ -20,7 +20,10 @@
 //! occupied blocks and B ≤ ℓ / h (so the kernel changes little across a block); the nodes
 //! interpolate bilinearly between block centres. The kernel comes from a table of block offsets, so a patch of
 //! ≈ 400 nodes costs about 10⁴ multiply–adds and a few hundred powers. B = 1 is the exact
-//! node sum; the blocked sum's error against it is measured in the tests.
+//! node sum, taken row by row: a row's patch nodes form runs of consecutive columns, and
+//! the kernel over a run is a difference of prefix sums of the kernel row (nodes × runs
+//! instead of nodes² terms; the same sum to round-off). The blocked sum's error against it
+//! is measured in the tests.
 
 use super::patch::Patch;
 use super::raster::Window;
@@ -36,6 +39,10 @@ pub struct GammaScratch {
     acc: Vec<f64>,
     r: Vec<f64>,
     table: Vec<f64>,
+    /// Exact sum (B = 1): runs of consecutive patch nodes per row (row, first, last column),
+    /// and prefix sums of each kernel row.
+    runs: Vec<(u32, u32, u32)>,
+    prefix: Vec<f64>,
 }
 
 /// The dimensionless friction share χ = p̄ tan φ / (c + p̄ tan φ).
@@ -92,24 +99,28 @@ pub fn gamma_patch(
     let nb = bi * bj;
     s.count.clear();
     s.count.resize(nb, 0.0);
-    for k in 0..win.len() {
-        if label[k] == p {
-            let (li, lj) = (k % ni, k / ni);
-            s.count[(lj / b) * bi + li / b] += 1.0;
+    for (lj, row) in label.chunks_exact(ni).take(nj).enumerate() {
+        let block_row = (lj / b) * bi;
+        for (li, &l) in row.iter().enumerate() {
+            if l == p {
+                s.count[block_row + if b == 1 { li } else { li / b }] += 1.0;
+            }
         }
     }
     // occupied blocks as (block i, block j, count), and their bounding box
     s.occ.clear();
     let (mut wi, mut wj) = (0usize, 0usize);
     let (mut mi, mut mj) = (usize::MAX, usize::MAX);
-    for q in 0..nb {
-        if s.count[q] > 0.0 {
-            let (qi, qj) = (q % bi, q / bi);
-            s.occ.push((qi as u32, qj as u32, s.count[q]));
-            mi = mi.min(qi);
-            mj = mj.min(qj);
-            wi = wi.max(qi);
-            wj = wj.max(qj);
+    for qj in 0..bj {
+        for qi in 0..bi {
+            let q = qj * bi + qi;
+            if s.count[q] > 0.0 {
+                s.occ.push((qi as u32, qj as u32, s.count[q]));
+                mi = mi.min(qi);
+                mj = mj.min(qj);
+                wi = wi.max(qi);
+                wj = wj.max(qj);
+            }
         }
     }
     let (tw, th) = (wi - mi + 1, wj - mj + 1);
@@ -120,8 +131,14 @@ pub fn gamma_patch(
     s.table.resize(tw * th, 0.0);
     for oj in 0..th {
         for oi in 0..tw {
-            let (dx, dy) = ((oi * b) as f64, (oj * b) as f64);
-            s.table[oj * tw + oi] = (-f * (dx * dx + dy * dy + ell_n2).ln()).exp();
+            // symmetric in the two offsets ((a + b) + c = (b + a) + c exactly): the mirror
+            // entry, in an earlier row, is reused
+            s.table[oj * tw + oi] = if oi < oj && oj < tw {
+                s.table[oi * tw + oj]
+            } else {
+                let (dx, dy) = ((oi * b) as f64, (oj * b) as f64);
+                (-f * (dx * dx + dy * dy + ell_n2).ln()).exp()
+            };
         }
     }
     // a block's own nodes, seen from one of them: mean squared spacing of a b × b square,
@@ -131,31 +148,61 @@ pub fn gamma_patch(
     s.r.resize(nb, 0.0);
     let mut sum = 0.0;
     if b == 1 {
-        // the exact node sum (j ≠ i), symmetric pairs once each
-        s.acc.clear();
-        s.acc.resize(s.occ.len(), 0.0);
-        for a in 0..s.occ.len() {
-            let (ai, aj, ac) = s.occ[a];
-            let mut ra = 0.0;
-            for c in a + 1..s.occ.len() {
-                let (ci, cj, cc) = s.occ[c];
-                let kern = s.table[(aj.abs_diff(cj) as usize) * tw + ai.abs_diff(ci) as usize];
-                ra += cc * kern;
-                s.acc[c] += ac * kern;
+        // the exact node sum (j ≠ i) by rows: the patch's nodes in a row form runs of
+        // consecutive columns, and the kernel summed over a run is a difference of the
+        // kernel row's prefix sums (the kernel is positive, so these are monotone and the
+        // differences carry round-off of the sum's own size)
+        s.runs.clear();
+        for &(qi, qj, _) in &s.occ {
+            match s.runs.last_mut() {
+                Some(r) if r.0 == qj && r.2 + 1 == qi => r.2 = qi,
+                _ => s.runs.push((qj, qi, qi)),
             }
-            s.acc[a] += ra;
+        }
+        let pw = tw + 1;
+        s.prefix.clear();
+        s.prefix.resize(pw * th, 0.0);
+        for oj in 0..th {
+            let mut acc = 0.0;
+            for d in 0..tw {
+                acc += s.table[oj * tw + d];
+                s.prefix[oj * pw + d + 1] = acc;
+            }
+        }
+        s.acc.clear();
+        for &(ai, aj, _) in &s.occ {
+            let mut r = 0.0;
+            for &(cj, c0, c1) in &s.runs {
+                let row = &s.prefix[aj.abs_diff(cj) as usize * pw..][..pw];
+                // Σ of the kernel row over column offsets lo..=hi
+                let sum = |lo: u32, hi: u32| row[hi as usize + 1] - row[lo as usize];
+                r += if c1 < ai {
+                    sum(ai - c1, ai - c0)
+                } else if c0 > ai {
+                    sum(c0 - ai, c1 - ai)
+                } else {
+                    // the run spans column ai: offsets ai − c0 down to 0 on the left (not 0
+                    // in the node's own row: j ≠ i), 1 up to c1 − ai on the right
+                    let first = u32::from(cj == aj);
+                    (row[(ai - c0) as usize + 1] - row[first as usize])
+                        + (row[(c1 - ai) as usize + 1] - row[1])
+                };
+            }
+            s.acc.push(r);
         }
         for (a, &(qi, qj, _)) in s.occ.iter().enumerate() {
             s.r[qj as usize * bi + qi as usize] = s.acc[a];
         }
         let r_max = s.acc.iter().cloned().fold(0.0, f64::max);
-        for k in 0..win.len() {
-            if label[k] == p {
-                let (li, lj) = (k % ni, k / ni);
-                let c = s.r[lj * bi + li] / r_max;
-                let v = if q == 1.0 { c } else { c.powf(q) };
-                gamma[k] = v;
-                sum += v;
+        for (lj, row) in label.chunks_exact(ni).take(nj).enumerate() {
+            for (li, &l) in row.iter().enumerate() {
+                if l == p {
+                    let k = lj * ni + li;
+                    let c = s.r[lj * bi + li] / r_max;
+                    let v = if q == 1.0 { c } else { c.powf(q) };
+                    gamma[k] = v;
+                    sum += v;
+                }
             }
         }
     } else {
@@ -181,11 +228,10 @@ pub fn gamma_patch(
             .map(|(qi, qj)| s.r[qj * bi + qi])
             .fold(0.0, f64::max);
         let half = (b as f64 - 1.0) / 2.0;
-        for k in 0..win.len() {
+        for (k, li, lj) in (0..nj).flat_map(|lj| (0..ni).map(move |li| (lj * ni + li, li, lj))) {
             if label[k] != p {
                 continue;
             }
-            let (li, lj) = (k % ni, k / ni);
             // block coordinates of the node (block centres at integers)
             let u = ((li as f64 - half) / b as f64).clamp(mi as f64, wi as f64);
             let v = ((lj as f64 - half) / b as f64).clamp(mj as f64, wj as f64);

@@ -99,6 +99,59 @@ impl Border {
     }
 }
 
+/// The spreading weights (Δr · dir)⁺ / |Δr|² of border nodes at (x, y) seen from (fi, fj)
+/// (node units; a border node is never the source, so |Δr|² ≥ 1), into `w`; returns their
+/// sum. Branch-free, summed in four interleaved partial sums, so that the divisions
+/// vectorise; the AVX2 build of the same code (chosen at run time) divides four at a time,
+/// with the same IEEE results.
+fn weights(x: &[f64], y: &[f64], fi: f64, fj: f64, dir: [f64; 2], w: &mut [f64]) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        return unsafe { weights_avx2(x, y, fi, fj, dir, w) };
+    }
+    weights_kernel(x, y, fi, fj, dir, w)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn weights_avx2(x: &[f64], y: &[f64], fi: f64, fj: f64, dir: [f64; 2], w: &mut [f64]) -> f64 {
+    weights_kernel(x, y, fi, fj, dir, w)
+}
+
+#[inline(always)]
+fn weights_kernel(x: &[f64], y: &[f64], fi: f64, fj: f64, dir: [f64; 2], w: &mut [f64]) -> f64 {
+    let weight = |bx: f64, by: f64| {
+        let (dx, dy) = (bx - fi, by - fj);
+        let along = dx * dir[0] + dy * dir[1];
+        let ahead = if along > 0.0 { along } else { 0.0 };
+        ahead / (dx * dx + dy * dy)
+    };
+    let n = w.len().min(x.len()).min(y.len());
+    let (w, x, y) = (&mut w[..n], &x[..n], &y[..n]);
+    let mut acc = [0.0_f64; 4];
+    let mut wc = w.chunks_exact_mut(4);
+    let (mut xc, mut yc) = (x.chunks_exact(4), y.chunks_exact(4));
+    for ((wq, xq), yq) in (&mut wc).zip(&mut xc).zip(&mut yc) {
+        for l in 0..4 {
+            let v = weight(xq[l], yq[l]);
+            wq[l] = v;
+            acc[l] += v;
+        }
+    }
+    let mut rest = 0.0;
+    for ((wv, &bx), &by) in wc
+        .into_remainder()
+        .iter_mut()
+        .zip(xc.remainder())
+        .zip(yc.remainder())
+    {
+        *wv = weight(bx, by);
+        rest += *wv;
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + rest
+}
+
 /// Spread `volume` over the border nodes ahead of direction `dir` (unit, base plane) from
 /// node `from`, adding heights to `dep` (dense over the window). The weight cos θ / d is
 /// (Δr · dir) / |Δr|²: no square roots. Returns the volume placed (0 when no border node
@@ -114,24 +167,20 @@ fn spread(
 ) -> f64 {
     let (fi, fj) = ((from % win.ni) as f64, (from / win.ni) as f64);
     let n = border.node.len();
-    let w = &mut border.w[..n];
-    // branch-free (a border node is never `from`, so |Δr|² ≥ 1): the loop vectorises
-    for ((w, &bx), &by) in w.iter_mut().zip(&border.x[..n]).zip(&border.y[..n]) {
-        let (dx, dy) = (bx - fi, by - fj);
-        let along = dx * dir[0] + dy * dir[1];
-        let ahead = if along > 0.0 { along } else { 0.0 };
-        *w = ahead / (dx * dx + dy * dy);
-    }
-    let mut wsum = 0.0;
-    for &x in w.iter() {
-        wsum += x;
-    }
+    let wsum = weights(
+        &border.x[..n],
+        &border.y[..n],
+        fi,
+        fj,
+        dir,
+        &mut border.w[..n],
+    );
     if wsum <= 0.0 {
         return 0.0;
     }
     let scale = volume / (h * h) / wsum;
     // a zero weight adds +0.0 (dep holds no −0.0): the same sums as skipping it
-    for (&b, &x) in border.node[..n].iter().zip(w.iter()) {
+    for (&b, &x) in border.node[..n].iter().zip(&border.w[..n]) {
         dep[b] += scale * x;
     }
     volume
@@ -229,6 +278,19 @@ pub fn displace(
     c.residual = c.residual.max((displaced - compacted - deposited).abs());
 }
 
+/// Scratch of [`erode`]: the rectangle's nodes and a flag byte per node.
+#[derive(Debug, Clone, Default)]
+pub struct ErosionScratch {
+    nodes: Vec<Node>,
+    /// [`HELD`] and [`MATERIAL`] bits: the pair test reads these bytes, not the nodes.
+    flags: Vec<u8>,
+}
+
+/// Flag: an object holds the node this step (it takes part in no pair).
+const HELD: u8 = 1;
+/// Flag: the node holds material above z0 (z_ref > z0).
+const MATERIAL: u8 = 2;
+
 /// Erosion over a rectangle of nodes (read from and written back to the grid). `fixed`
 /// marks nodes held by an object this step. `up_b` is the world up direction in the base
 /// frame (slopes are measured against gravity).
@@ -240,10 +302,21 @@ pub fn erode(
     tan_psi: f64,
     up_b: [f64; 3],
     step: u32,
-    scratch: &mut Vec<Node>,
+    scratch: &mut ErosionScratch,
     c: &mut FlowCounters,
 ) {
+    let ErosionScratch {
+        nodes: scratch,
+        flags,
+    } = scratch;
     grid.read_window(win.i0, win.j0, win.ni, win.nj, scratch);
+    let has_material = |n: &Node| if n.z_ref > n.z0 { MATERIAL } else { 0 };
+    flags.clear();
+    flags.extend(
+        scratch
+            .iter()
+            .map(|n| has_material(n) | if n.stamp == step { HELD } else { 0 }),
+    );
     let (ni, nj) = (win.ni, win.nj);
     // height against gravity of the surface of local node (li, lj)
     let height = |n: &Node, li: usize, lj: usize| {
@@ -269,7 +342,7 @@ pub fn erode(
             for li in 0..ni {
                 let k = lj * ni + li;
                 // a node held by an object this step takes part in no pair
-                if scratch[k].stamp == step {
+                if flags[k] & HELD != 0 {
                     continue;
                 }
                 for (&(di, dj), &run) in pairs.iter().zip(&runs) {
@@ -280,9 +353,7 @@ pub fn erode(
                     let a = a as usize;
                     let m = b * ni + a;
                     // only material above z0 moves: a pair with none on either side is settled
-                    if (scratch[k].z_ref <= scratch[k].z0 && scratch[m].z_ref <= scratch[m].z0)
-                        || scratch[m].stamp == step
-                    {
+                    if (flags[k] | flags[m]) & MATERIAL == 0 || flags[m] & HELD != 0 {
                         continue;
                     }
                     let (hk, hm) = (height(&scratch[k], li, lj), height(&scratch[m], a, b));
@@ -306,6 +377,8 @@ pub fn erode(
                     let t = level.min(material);
                     scratch[up].z_ref -= t;
                     scratch[lo].z_ref += t;
+                    flags[up] = (flags[up] & HELD) | has_material(&scratch[up]);
+                    flags[lo] = (flags[lo] & HELD) | has_material(&scratch[lo]);
                     moved += t * h * h;
                 }
             }
