@@ -4,7 +4,8 @@
 //! Rows: the single wheel of the SCM benchmark scene (1 cm, dt 5e-4, all stages on), cost
 //! against grid spacing (2, 1, 0.5 cm: ms per step and contact nodes per step), cost against
 //! terrain extent (flat DEMs of growing size under the same wheel: the grid stores only the
-//! tiles the wheel touched), the ExoMars rover driving on MSS-D at 1 cm (real-time factor), and
+//! tiles the wheel touched), the whole ExoMars drawbar test (the tether rig of
+//! `objectives/scenes/drawbar-mss-d.toml` on MSS-D at 1 cm: real-time factor), and
 //! optimisation evaluations per second on 1 and 2 threads (a small single-wheel objective).
 //!
 //! Timings are wall clock on whatever else the machine runs: each case is repeated and the
@@ -219,7 +220,7 @@ pub fn run(args: &Args) -> Result<(), Error> {
     let repeat = args.repeat.unwrap_or(if quick { 1 } else { 3 });
     let wheel = root.join("designs/single-wheel/single-wheel.toml");
     let bench_scene = root.join("objectives/scenes/scm-benchmark.toml");
-    let drive_scene = root.join("objectives/scenes/drive-flat-hard.toml");
+    let drawbar_scene = root.join("objectives/scenes/drawbar-mss-d.toml");
     let exomars = root.join("designs/exomars/exomars.toml");
     let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
     let started = Instant::now();
@@ -285,23 +286,18 @@ pub fn run(args: &Args) -> Result<(), Error> {
         extent.push((e, t));
     }
 
-    // 4. the ExoMars rover driving on MSS-D at Mars gravity, 1 cm grid
-    say("exomars drive on mss-d");
+    // 4. the whole ExoMars drawbar test: the tether rig on MSS-D (Earth test bed), 1 cm grid;
+    // settle 1 s and the ramp (quick: the first 1.5 s of it), so the wheels drive in the soil
+    say("exomars tether drawbar on mss-d");
     let dur = if quick {
-        "duration=1.5"
+        "duration=2.5"
     } else {
-        "duration=4.0"
+        "duration=5.0"
     };
     let rover = run_case(
         &exomars,
-        &drive_scene,
-        &s(&[
-            "terrain.soil=mss-d",
-            "gravity=3.71",
-            "fidelity.grid_spacing=0.01",
-            "fidelity.dt=5e-4",
-            dur,
-        ]),
+        &drawbar_scene,
+        &s(&["fidelity.grid_spacing=0.01", "fidelity.dt=5e-4", dur]),
         1,
         |_| {},
     )?;
@@ -335,7 +331,7 @@ pub fn run(args: &Args) -> Result<(), Error> {
                 j["extent_m"] = json!(e);
                 j
             }).collect::<Vec<_>>(),
-            "exomars_drive_mss_d": rover.json(),
+            "exomars_drawbar_mss_d": rover.json(),
             "optimisation": evals.iter().map(|(n, e)| json!({"threads": n, "evaluations_per_s": e})).collect::<Vec<_>>(),
             "wall_s": total,
         });
@@ -400,8 +396,9 @@ pub fn run(args: &Args) -> Result<(), Error> {
     }
     println!();
     println!(
-        "exomars (6 flexible grousered wheels) driving on mss-d, g 3.71, h 1 cm, dt 5e-4 \
-         (drive rig: no tether rig exists yet)"
+        "exomars (6 flexible grousered wheels), tether drawbar rig of drawbar-mss-d (slip 0.3, \
+         tether 0.2 m/s, g 9.81), mss-d, h 1 cm, dt 5e-4, {} s",
+        if quick { 2.5 } else { 5.0 }
     );
     println!(
         "  {:>10} {:>10} {:>10} {:>10} {:>12} {:>10}",

@@ -126,6 +126,8 @@ struct ObjScratch {
     /// Per patch: Bekker stiffness k_c/b_eff + k_phi, and a sum (scratch).
     patch_k: Vec<f64>,
     patch_sum: Vec<f64>,
+    /// Contact nodes this step: (dense index, i, j), in dense order.
+    cnodes: Vec<(usize, i64, i64)>,
     /// Mesh vertices posed in the base frame this step (those of the candidates), and the
     /// pass that posed each (`vert_pass[v] == pass`).
     verts_b: Vec<Point3<f64>>,
@@ -598,9 +600,13 @@ impl ContactModel for ScmContact {
             o.patches.clear();
             o.patches.resize(np, Patch::default());
             let (mut xmin, mut xmax, mut ymin, mut ymax) = (i64::MAX, i64::MIN, i64::MAX, i64::MIN);
+            // the contact nodes (dense index, i, j) in dense order: the passes below visit
+            // only these
+            o.cnodes.clear();
             for (q, i, j) in o.win.nodes() {
                 let l = o.label[q];
                 if l != u32::MAX {
+                    o.cnodes.push((q, i, j));
                     o.patches[l as usize].nodes += 1;
                     xmin = xmin.min(i);
                     xmax = xmax.max(i);
@@ -648,11 +654,9 @@ impl ContactModel for ScmContact {
                     .map(|p| (soil.k_c / p.b_eff + soil.k_phi).max(0.0)),
             );
             // mean Bekker pressure with γ = 1 per patch (the γ exponent needs it)
-            for q in 0..n {
-                let l = o.label[q];
-                if l != u32::MAX {
-                    o.patches[l as usize].mean_pressure += o.patch_k[l as usize] * o.zn[q];
-                }
+            for &(q, _, _) in &o.cnodes {
+                let l = o.label[q] as usize;
+                o.patches[l].mean_pressure += o.patch_k[l] * o.zn[q];
             }
             let tb = Instant::now();
             for p in o.patches.iter_mut() {
@@ -663,11 +667,9 @@ impl ContactModel for ScmContact {
                 // more than `gamma_refresh` grid spacings or changed size, else carry the
                 // last field over by node and renormalise (the mean stays exactly 1)
                 let (mut cx, mut cy) = (0.0, 0.0);
-                for (q, i, j) in o.win.nodes() {
-                    if o.label[q] != u32::MAX {
-                        cx += i as f64;
-                        cy += j as f64;
-                    }
+                for &(_, i, j) in &o.cnodes {
+                    cx += i as f64;
+                    cy += j as f64;
                 }
                 let total = o.patches.iter().map(|p| p.nodes).sum::<usize>().max(1) as f64;
                 let (cx, cy) = (cx / total, cy / total);
@@ -680,35 +682,27 @@ impl ContactModel for ScmContact {
                     && (total - c.nodes as f64).abs() <= 0.02 * c.nodes as f64 + 1.0;
                 if reuse {
                     counters.gamma_reused += 1;
-                    for (q, i, j) in o.win.nodes() {
-                        if o.label[q] != u32::MAX {
-                            o.gamma[q] = if c.win.contains(i, j) {
-                                let v = c.values[c.win.index(i, j)];
-                                if v > 0.0 { v } else { 1.0 }
-                            } else {
-                                1.0
-                            };
-                        }
+                    for &(q, i, j) in &o.cnodes {
+                        o.gamma[q] = if c.win.contains(i, j) {
+                            let v = c.values[c.win.index(i, j)];
+                            if v > 0.0 { v } else { 1.0 }
+                        } else {
+                            1.0
+                        };
                     }
                     // mean exactly 1 per patch (one pass for the sums, one for the division)
                     o.patch_sum.clear();
                     o.patch_sum.resize(o.patches.len(), 0.0);
-                    for q in 0..n {
-                        let l = o.label[q];
-                        if l != u32::MAX {
-                            o.patch_sum[l as usize] += o.gamma[q];
-                        }
+                    for &(q, _, _) in &o.cnodes {
+                        o.patch_sum[o.label[q] as usize] += o.gamma[q];
                     }
                     for (sum, p) in o.patch_sum.iter_mut().zip(&o.patches) {
                         *sum /= p.nodes.max(1) as f64;
                     }
-                    for q in 0..n {
-                        let l = o.label[q];
-                        if l != u32::MAX {
-                            let m = o.patch_sum[l as usize];
-                            if m > 0.0 {
-                                o.gamma[q] /= m;
-                            }
+                    for &(q, _, _) in &o.cnodes {
+                        let m = o.patch_sum[o.label[q] as usize];
+                        if m > 0.0 {
+                            o.gamma[q] /= m;
                         }
                     }
                 } else {
@@ -777,11 +771,8 @@ impl ContactModel for ScmContact {
             let mut max_sinkage: f64 = 0.0;
             let mut normal_force = 0.0;
             let mut dissipated = 0.0;
-            for (q, i, j) in o.win.nodes() {
+            for &(q, i, j) in &o.cnodes {
                 let l = o.label[q];
-                if l == u32::MAX {
-                    continue;
-                }
                 let node = o.nodes[q];
                 let z_obj = o.z[q];
                 let z = node.z_ref - z_obj;

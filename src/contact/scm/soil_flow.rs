@@ -83,6 +83,8 @@ pub struct Border {
     y: Vec<f64>,
     /// One weight per border node (scratch of [`spread`]).
     w: Vec<f64>,
+    /// Deposit height at each border node (m), summed over the step's sources in order.
+    dep: Vec<f64>,
 }
 
 impl Border {
@@ -99,62 +101,9 @@ impl Border {
     }
 }
 
-/// The spreading weights (Δr · dir)⁺ / |Δr|² of border nodes at (x, y) seen from (fi, fj)
-/// (node units; a border node is never the source, so |Δr|² ≥ 1), into `w`; returns their
-/// sum. Branch-free, summed in four interleaved partial sums, so that the divisions
-/// vectorise; the AVX2 build of the same code (chosen at run time) divides four at a time,
-/// with the same IEEE results.
-fn weights(x: &[f64], y: &[f64], fi: f64, fj: f64, dir: [f64; 2], w: &mut [f64]) -> f64 {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU supports AVX2 (checked just above).
-        return unsafe { weights_avx2(x, y, fi, fj, dir, w) };
-    }
-    weights_kernel(x, y, fi, fj, dir, w)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn weights_avx2(x: &[f64], y: &[f64], fi: f64, fj: f64, dir: [f64; 2], w: &mut [f64]) -> f64 {
-    weights_kernel(x, y, fi, fj, dir, w)
-}
-
-#[inline(always)]
-fn weights_kernel(x: &[f64], y: &[f64], fi: f64, fj: f64, dir: [f64; 2], w: &mut [f64]) -> f64 {
-    let weight = |bx: f64, by: f64| {
-        let (dx, dy) = (bx - fi, by - fj);
-        let along = dx * dir[0] + dy * dir[1];
-        let ahead = if along > 0.0 { along } else { 0.0 };
-        ahead / (dx * dx + dy * dy)
-    };
-    let n = w.len().min(x.len()).min(y.len());
-    let (w, x, y) = (&mut w[..n], &x[..n], &y[..n]);
-    let mut acc = [0.0_f64; 4];
-    let mut wc = w.chunks_exact_mut(4);
-    let (mut xc, mut yc) = (x.chunks_exact(4), y.chunks_exact(4));
-    for ((wq, xq), yq) in (&mut wc).zip(&mut xc).zip(&mut yc) {
-        for l in 0..4 {
-            let v = weight(xq[l], yq[l]);
-            wq[l] = v;
-            acc[l] += v;
-        }
-    }
-    let mut rest = 0.0;
-    for ((wv, &bx), &by) in wc
-        .into_remainder()
-        .iter_mut()
-        .zip(xc.remainder())
-        .zip(yc.remainder())
-    {
-        *wv = weight(bx, by);
-        rest += *wv;
-    }
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + rest
-}
-
 /// Spread `volume` over the border nodes ahead of direction `dir` (unit, base plane) from
-/// node `from`, adding heights to `dep` (dense over the window). The weight cos θ / d is
-/// (Δr · dir) / |Δr|²: no square roots. Returns the volume placed (0 when no border node
+/// node `from`, adding heights to the border's deposits. The weight cos θ / d is
+/// (Δr · dir)⁺ / |Δr|²: no square roots. Returns the volume placed (0 when no border node
 /// lies ahead).
 fn spread(
     win: &Window,
@@ -163,25 +112,81 @@ fn spread(
     from: usize,
     dir: [f64; 2],
     volume: f64,
-    dep: &mut [f64],
 ) -> f64 {
     let (fi, fj) = ((from % win.ni) as f64, (from / win.ni) as f64);
     let n = border.node.len();
-    let wsum = weights(
-        &border.x[..n],
-        &border.y[..n],
-        fi,
-        fj,
-        dir,
-        &mut border.w[..n],
-    );
+    let Border { x, y, w, dep, .. } = border;
+    let (x, y, w, dep) = (&x[..n], &y[..n], &mut w[..n], &mut dep[..n]);
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        return unsafe { spread_avx2(x, y, fi, fj, dir, h, volume, w, dep) };
+    }
+    spread_kernel(x, y, fi, fj, dir, h, volume, w, dep)
+}
+
+/// [`spread_kernel`] built for AVX2 (four divisions at a time; the same IEEE results).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+fn spread_avx2(
+    x: &[f64],
+    y: &[f64],
+    fi: f64,
+    fj: f64,
+    dir: [f64; 2],
+    h: f64,
+    volume: f64,
+    w: &mut [f64],
+    dep: &mut [f64],
+) -> f64 {
+    spread_kernel(x, y, fi, fj, dir, h, volume, w, dep)
+}
+
+/// The weights of border nodes at (x, y) seen from (fi, fj) (node units; a border node is
+/// never the source, so |Δr|² ≥ 1) into `w`, their sum in four interleaved partial sums,
+/// and the deposits `dep` (one per border node) raised by the normalised share of `volume`.
+/// Branch-free over plain slices, so that both loops vectorise.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn spread_kernel(
+    x: &[f64],
+    y: &[f64],
+    fi: f64,
+    fj: f64,
+    dir: [f64; 2],
+    h: f64,
+    volume: f64,
+    w: &mut [f64],
+    dep: &mut [f64],
+) -> f64 {
+    let n = w.len().min(x.len()).min(y.len()).min(dep.len());
+    let (w, x, y, dep) = (&mut w[..n], &x[..n], &y[..n], &mut dep[..n]);
+    for ((w, &bx), &by) in w.iter_mut().zip(x).zip(y) {
+        let (dx, dy) = (bx - fi, by - fj);
+        let along = dx * dir[0] + dy * dir[1];
+        let ahead = if along > 0.0 { along } else { 0.0 };
+        *w = ahead / (dx * dx + dy * dy);
+    }
+    let mut acc = [0.0_f64; 4];
+    let chunks = w.chunks_exact(4);
+    let mut rest = 0.0;
+    for &v in chunks.remainder() {
+        rest += v;
+    }
+    for c in chunks {
+        for l in 0..4 {
+            acc[l] += c[l];
+        }
+    }
+    let wsum = (acc[0] + acc[1]) + (acc[2] + acc[3]) + rest;
     if wsum <= 0.0 {
         return 0.0;
     }
     let scale = volume / (h * h) / wsum;
-    // a zero weight adds +0.0 (dep holds no −0.0): the same sums as skipping it
-    for (&b, &x) in border.node[..n].iter().zip(&border.w[..n]) {
-        dep[b] += scale * x;
+    // a zero weight adds +0.0 (the deposits hold no −0.0): the same sums as skipping it
+    for (d, &v) in dep.iter_mut().zip(w.iter()) {
+        *d += scale * v;
     }
     volume
 }
@@ -228,6 +233,8 @@ pub fn displace(
     }
     border.w.clear();
     border.w.resize(border.node.len(), 0.0);
+    border.dep.clear();
+    border.dep.resize(border.node.len(), 0.0);
     let (mut displaced, mut compacted, mut deposited) = (0.0, 0.0, 0.0);
     for k in 0..win.len() {
         if !contact[k] {
@@ -245,7 +252,7 @@ pub fn displace(
             } else {
                 let dvh = dv * vh2 / v2;
                 let vhn = vh2.sqrt();
-                let placed = spread(win, h, border, k, [v[0] / vhn, v[1] / vhn], dvh, dep);
+                let placed = spread(win, h, border, k, [v[0] / vhn, v[1] / vhn], dvh);
                 deposited += placed;
                 compacted += dv - placed;
                 if placed == 0.0 {
@@ -264,13 +271,17 @@ pub fn displace(
             if layer > 0.0 && vh2 > 0.0 {
                 let vhn = vh2.sqrt();
                 let vol = layer * h * h;
-                let placed = spread(win, h, border, k, [v[0] / vhn, v[1] / vhn], vol, dep);
+                let placed = spread(win, h, border, k, [v[0] / vhn, v[1] / vhn], vol);
                 if placed > 0.0 {
                     next[k].z_ref -= layer;
                     c.excavated += placed;
                 }
             }
         }
+    }
+    // into the window: each border node's deposit was summed in source order, as before
+    for (&b, &d) in border.node.iter().zip(&border.dep) {
+        dep[b] += d;
     }
     c.displaced += displaced;
     c.compacted += compacted;
