@@ -121,6 +121,8 @@ struct ObjScratch {
     flex_delta: Vec<f64>,
     flex_nodes: Vec<(u16, u32, f64, f64)>,
     flex_sorted: Vec<(u16, u32, f64, f64)>,
+    /// The nodes of one segment that can carry pressure: (cos, v_n, z_ref − z, z_p, sigma_y).
+    flex_live: Vec<[f64; 5]>,
     flex_start: Vec<u32>,
     flex_touched: Vec<bool>,
     /// Per patch: Bekker stiffness k_c/b_eff + k_phi, and a sum (scratch).
@@ -405,18 +407,27 @@ fn flex_soil(
         while b < o.flex_nodes.len() && o.flex_nodes[b].0 == seg {
             b += 1;
         }
-        let nodes = &o.flex_nodes[a..b];
-        let (z, win_nodes) = (&o.z, &o.nodes);
+        // a node whose surface lies below z_p even undeflected (d = 0; the solver's d stays
+        // ≥ 0 up to round-off, and deflection only lowers z_i) adds nothing at any d: left
+        // out, the others summed in the same order
+        o.flex_live.clear();
+        for &(_, q, cos, v_n) in &o.flex_nodes[a..b] {
+            let node = &o.nodes[q as usize];
+            let top = node.z_ref - o.z[q as usize];
+            if top > node.z_p - 1e-12 {
+                o.flex_live.push([cos, v_n, top, node.z_p, node.sigma_y]);
+            }
+        }
+        let live = &o.flex_live;
         let force = |d: f64| {
             let mut f = 0.0;
-            for &(_, q, cos, v_n) in nodes {
-                let node = &win_nodes[q as usize];
-                let zi = node.z_ref - z[q as usize] - d / cos;
-                if zi <= node.z_p {
+            for &[cos, v_n, top, z_p, sigma_y] in live {
+                let zi = top - d / cos;
+                if zi <= z_p {
                     continue;
                 }
                 let zn = if n_exp == 1.0 { zi } else { zi.powf(n_exp) };
-                let st = law.stress_with(zi, zn, node.z_p, node.sigma_y, k_bekker, v_n);
+                let st = law.stress_with(zi, zn, z_p, sigma_y, k_bekker, v_n);
                 f += st.sigma * h * h / cos;
             }
             f
@@ -805,12 +816,13 @@ impl ContactModel for ScmContact {
                     Vector3::zeros()
                 };
                 let j_new = shear::advance(&j_prev, &v, &n_w, dt);
+                let j_abs = j_new.norm();
                 let cos = (-n_w.dot(&n_base)).max(COS_75);
                 let da = h * h / cos;
                 let force = match cfg.options.force_law {
                     ForceLaw::BekkerJanosi => {
-                        let tau = shear_law.stress(s.sigma, j_new.norm());
-                        (-n_w * s.sigma + shear::direction(&j_new) * tau) * da
+                        let tau = shear_law.stress(s.sigma, j_abs);
+                        (-n_w * s.sigma + shear::direction_of(&j_new, j_abs) * tau) * da
                     }
                     ForceLaw::Dlr2010 => {
                         // the seed's F_i = ((c, c, 0) + p diag(tan φ, tan φ, 1)) n_i + μ p t_i in
@@ -852,7 +864,7 @@ impl ContactModel for ScmContact {
                 o.flow[q] = NodeFlow {
                     v: [vb.x, vb.y, vb.z],
                     slide: [slide.x, slide.y, slide.z],
-                    failure_slip: if j_new.norm() >= 3.0 * soil.shear_modulus_k {
+                    failure_slip: if j_abs >= 3.0 * soil.shear_modulus_k {
                         v_t.norm()
                     } else {
                         0.0

@@ -57,6 +57,22 @@ pub fn label(win: &Window, contact: &[bool], label: &mut [u32], stack: &mut Vec<
             stack.push(sj << HALF | si);
             while let Some(e) = stack.pop() {
                 let (li, lj) = (e & ((1 << HALF) - 1), e >> HALF);
+                if li > 0 && lj > 0 && li + 1 < ni && lj + 1 < nj {
+                    // an interior node (all of them on an SCM window, whose edge nodes lie
+                    // outside the object): the eight neighbours without bounds tests, in the
+                    // same order
+                    for b in lj - 1..=lj + 1 {
+                        let row = b * ni;
+                        for a in li - 1..=li + 1 {
+                            let q = row + a;
+                            if contact[q] && label[q] == u32::MAX {
+                                label[q] = n;
+                                stack.push(b << HALF | a);
+                            }
+                        }
+                    }
+                    continue;
+                }
                 for b in lj.saturating_sub(1)..=(lj + 1).min(nj - 1) {
                     for a in li.saturating_sub(1)..=(li + 1).min(ni - 1) {
                         let q = b * ni + a;

@@ -153,9 +153,16 @@ pub fn rasterise_posed(
         // overshoot the corners by round-off: the margin of 1e-6 node keeps this test exact)
         let xmin = a.x.min(b.x).min(c.x);
         let xmax = a.x.max(b.x).max(c.x);
-        if ceil_i(xmin * inv_h - 1e-6).max(i_lo) > (ceil_i(xmax * inv_h + 1e-6) - 1).min(i_hi) {
+        let (ci0, ci1) = (
+            ceil_i(xmin * inv_h - 1e-6).max(i_lo),
+            (ceil_i(xmax * inv_h + 1e-6) - 1).min(i_hi),
+        );
+        if ci0 > ci1 {
             continue;
         }
+        // one candidate column c (a facet narrower than h: most rim strips): a row holds it
+        // iff x_left/h ≤ c < x_right/h, the same test as ⌈x_left/h⌉ ≤ c ≤ ⌈x_right/h⌉ − 1
+        let single = (ci0 == ci1).then_some(ci0 as f64);
         let n_b = pose_bo.rotation * n_o;
         if n_b.z >= -1e-12 {
             continue;
@@ -204,8 +211,18 @@ pub fn rasterise_posed(
             if xl > xr {
                 continue;
             }
-            let i0 = ceil_i(xl * inv_h).max(i_lo);
-            let i1 = (ceil_i(xr * inv_h) - 1).min(i_hi);
+            let (i0, i1) = match single {
+                Some(cf) => {
+                    if !(xl * inv_h <= cf && cf < xr * inv_h) {
+                        continue;
+                    }
+                    (ci0, ci0)
+                }
+                None => (
+                    ceil_i(xl * inv_h).max(i_lo),
+                    (ceil_i(xr * inv_h) - 1).min(i_hi),
+                ),
+            };
             if i0 > i1 {
                 continue;
             }

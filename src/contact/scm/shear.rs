@@ -57,6 +57,11 @@ pub fn advance(j: &Vector3<f64>, v: &Vector3<f64>, n: &Vector3<f64>, dt: f64) ->
 /// The unit direction of the shear stress on the object: opposite to j (zero below 1e-12 m).
 #[inline]
 pub fn direction(j: &Vector3<f64>) -> Vector3<f64> {
-    let m = j.norm();
+    direction_of(j, j.norm())
+}
+
+/// [`direction`] with |j| given.
+#[inline]
+pub fn direction_of(j: &Vector3<f64>, m: f64) -> Vector3<f64> {
     if m < 1e-12 { Vector3::zeros() } else { -j / m }
 }

@@ -295,6 +295,9 @@ pub struct ErosionScratch {
     nodes: Vec<Node>,
     /// [`HELD`] and [`MATERIAL`] bits: the pair test reads these bytes, not the nodes.
     flags: Vec<u8>,
+    /// The surface height against gravity of each node, kept equal to its formula from the
+    /// node (recomputed at every transfer).
+    heights: Vec<f64>,
 }
 
 /// Flag: an object holds the node this step (it takes part in no pair).
@@ -319,6 +322,7 @@ pub fn erode(
     let ErosionScratch {
         nodes: scratch,
         flags,
+        heights,
     } = scratch;
     grid.read_window(win.i0, win.j0, win.ni, win.nj, scratch);
     let has_material = |n: &Node| if n.z_ref > n.z0 { MATERIAL } else { 0 };
@@ -334,14 +338,22 @@ pub fn erode(
         let (x, y) = (li as f64 * h, lj as f64 * h);
         x * up_b[0] + y * up_b[1] + (n.z_ref - n.z_p) * up_b[2]
     };
+    heights.clear();
+    for lj in 0..nj {
+        for li in 0..ni {
+            heights.push(height(&scratch[lj * ni + li], li, lj));
+        }
+    }
     // neighbour offsets: east, north, north-east, north-west
     let pairs: [(i64, i64); 4] = [(1, 0), (0, 1), (1, 1), (-1, 1)];
-    // horizontal distance of each pair: the node offset without its component along up
+    // horizontal distance of each pair: the node offset without its component along up,
+    // and the rise tan ψ allows over it
     let runs = pairs.map(|(di, dj)| {
         let (dx, dy) = (di as f64 * h, dj as f64 * h);
         let along = dx * up_b[0] + dy * up_b[1];
         (dx * dx + dy * dy - along * along).max(1e-24).sqrt()
     });
+    let rises = runs.map(|run| tan_psi * run);
     let mut moved_total = 0.0;
     let mut residual = 0.0_f64;
     let mut sweeps = 0;
@@ -356,7 +368,7 @@ pub fn erode(
                 if flags[k] & HELD != 0 {
                     continue;
                 }
-                for (&(di, dj), &run) in pairs.iter().zip(&runs) {
+                for ((&(di, dj), &run), &rise) in pairs.iter().zip(&runs).zip(&rises) {
                     let (a, b) = (li as i64 + di, lj + dj as usize);
                     if a < 0 || b >= nj || a >= ni as i64 {
                         continue;
@@ -367,15 +379,18 @@ pub fn erode(
                     if (flags[k] | flags[m]) & MATERIAL == 0 || flags[m] & HELD != 0 {
                         continue;
                     }
-                    let (hk, hm) = (height(&scratch[k], li, lj), height(&scratch[m], a, b));
+                    let (hk, hm) = (heights[k], heights[m]);
                     let (up, lo, dh) = if hk >= hm {
                         (k, m, hk - hm)
                     } else {
                         (m, k, hm - hk)
                     };
-                    let excess = dh - tan_psi * run;
+                    let excess = dh - rise;
+                    if excess <= 0.0 {
+                        continue;
+                    }
                     let material = scratch[up].z_ref - scratch[up].z0;
-                    if excess <= 0.0 || material <= 0.0 {
+                    if material <= 0.0 {
                         continue;
                     }
                     // moving half the excess levels the pair; never more than the material
@@ -390,6 +405,13 @@ pub fn erode(
                     scratch[lo].z_ref += t;
                     flags[up] = (flags[up] & HELD) | has_material(&scratch[up]);
                     flags[lo] = (flags[lo] & HELD) | has_material(&scratch[lo]);
+                    let ((ui, uj), (wi, wj)) = if up == k {
+                        ((li, lj), (a, b))
+                    } else {
+                        ((a, b), (li, lj))
+                    };
+                    heights[up] = height(&scratch[up], ui, uj);
+                    heights[lo] = height(&scratch[lo], wi, wj);
                     moved += t * h * h;
                 }
             }
