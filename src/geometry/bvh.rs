@@ -320,6 +320,16 @@ impl Bvh {
             );
             (c - point).dot(normal) < 0.0
         };
+        // the corner furthest along +n below the plane: every vertex in the box is (rounding
+        // is monotone, so no vertex's computed distance exceeds the corner's)
+        let wholly_below = |b: &Aabb| {
+            let c = Point3::new(
+                if normal.x > 0.0 { b.max.x } else { b.min.x },
+                if normal.y > 0.0 { b.max.y } else { b.min.y },
+                if normal.z > 0.0 { b.max.z } else { b.min.z },
+            );
+            (c - point).dot(normal) < 0.0
+        };
         let mut stack = [0u32; STACK];
         let mut sp = 1usize;
         while sp > 0 {
@@ -330,7 +340,12 @@ impl Bvh {
                 continue;
             }
             if node.is_leaf() {
-                for &t in &self.order[node.index as usize..(node.index + node.count) as usize] {
+                let tris = &self.order[node.index as usize..(node.index + node.count) as usize];
+                if wholly_below(&node.bounds) {
+                    out.extend_from_slice(tris);
+                    continue;
+                }
+                for &t in tris {
                     let tri = mesh.triangles[t as usize];
                     if tri
                         .iter()

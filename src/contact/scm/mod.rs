@@ -991,24 +991,25 @@ impl ContactModel for ScmContact {
                     &mut self.flow,
                 );
             }
-            for q in 0..n {
-                if o.next[q] != o.nodes[q] {
-                    let (i, j) = o.win.node(q);
-                    *self.grid.node_mut(i, j) = o.next[q];
-                    self.counters.committed_nodes += 1;
-                }
-            }
-            for q in 0..n {
-                if o.dep[q] != 0.0 {
-                    let (i, j) = o.win.node(q);
+            // one pass: a node's new state, then its deposit (nodes are distinct, so this is
+            // the order of the two separate passes it replaces); max_ref is a maximum over
+            // the same values
+            for (q, i, j) in o.win.nodes() {
+                let changed = o.next[q] != o.nodes[q];
+                let dep = o.dep[q];
+                if changed || dep != 0.0 {
                     let node = self.grid.node_mut(i, j);
-                    node.z_ref += o.dep[q];
-                    if node.z_ref > self.max_ref {
-                        self.max_ref = node.z_ref;
+                    if changed {
+                        *node = o.next[q];
+                        self.counters.committed_nodes += 1;
+                    }
+                    if dep != 0.0 {
+                        node.z_ref += dep;
+                        if node.z_ref > self.max_ref {
+                            self.max_ref = node.z_ref;
+                        }
                     }
                 }
-            }
-            for q in 0..n {
                 if o.next[q].z_ref > self.max_ref {
                     self.max_ref = o.next[q].z_ref;
                 }
