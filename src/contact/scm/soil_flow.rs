@@ -72,43 +72,121 @@ pub struct NodeFlow {
     pub failure_slip: f64,
 }
 
+/// The border nodes of a window's contact patches (nodes out of contact touching a contact
+/// node), as plain arrays so that the weight loop of [`spread`] vectorises.
+#[derive(Debug, Clone, Default)]
+pub struct Border {
+    /// Dense window index of each border node.
+    node: Vec<usize>,
+    /// Its window-local coordinates (node units).
+    x: Vec<f64>,
+    y: Vec<f64>,
+    /// One weight per border node (scratch of [`spread`]).
+    w: Vec<f64>,
+    /// Deposit height at each border node (m), summed over the step's sources in order.
+    dep: Vec<f64>,
+}
+
+impl Border {
+    fn clear(&mut self) {
+        self.node.clear();
+        self.x.clear();
+        self.y.clear();
+    }
+
+    fn push(&mut self, k: usize, li: usize, lj: usize) {
+        self.node.push(k);
+        self.x.push(li as f64);
+        self.y.push(lj as f64);
+    }
+}
+
 /// Spread `volume` over the border nodes ahead of direction `dir` (unit, base plane) from
-/// node `from`, adding heights to `dep` (dense over the window); `w` is scratch (one weight
-/// per border node). The weight cos θ / d is (Δr · dir) / |Δr|²: no square roots. Returns the
-/// volume placed (0 when no border node lies ahead).
-#[allow(clippy::too_many_arguments)]
+/// node `from`, adding heights to the border's deposits. The weight cos θ / d is
+/// (Δr · dir)⁺ / |Δr|²: no square roots. Returns the volume placed (0 when no border node
+/// lies ahead).
 fn spread(
     win: &Window,
     h: f64,
-    border: &[(usize, f64, f64)],
+    border: &mut Border,
     from: usize,
     dir: [f64; 2],
     volume: f64,
-    w: &mut Vec<f64>,
-    dep: &mut [f64],
 ) -> f64 {
     let (fi, fj) = ((from % win.ni) as f64, (from / win.ni) as f64);
-    w.clear();
-    let mut wsum = 0.0;
-    for &(_, bx, by) in border {
+    let n = border.node.len();
+    let Border { x, y, w, dep, .. } = border;
+    let (x, y, w, dep) = (&x[..n], &y[..n], &mut w[..n], &mut dep[..n]);
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        return unsafe { spread_avx2(x, y, fi, fj, dir, h, volume, w, dep) };
+    }
+    spread_kernel(x, y, fi, fj, dir, h, volume, w, dep)
+}
+
+/// [`spread_kernel`] built for AVX2 (four divisions at a time; the same IEEE results).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+fn spread_avx2(
+    x: &[f64],
+    y: &[f64],
+    fi: f64,
+    fj: f64,
+    dir: [f64; 2],
+    h: f64,
+    volume: f64,
+    w: &mut [f64],
+    dep: &mut [f64],
+) -> f64 {
+    spread_kernel(x, y, fi, fj, dir, h, volume, w, dep)
+}
+
+/// The weights of border nodes at (x, y) seen from (fi, fj) (node units; a border node is
+/// never the source, so |Δr|² ≥ 1) into `w`, their sum in four interleaved partial sums,
+/// and the deposits `dep` (one per border node) raised by the normalised share of `volume`.
+/// Branch-free over plain slices, so that both loops vectorise.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn spread_kernel(
+    x: &[f64],
+    y: &[f64],
+    fi: f64,
+    fj: f64,
+    dir: [f64; 2],
+    h: f64,
+    volume: f64,
+    w: &mut [f64],
+    dep: &mut [f64],
+) -> f64 {
+    let n = w.len().min(x.len()).min(y.len()).min(dep.len());
+    let (w, x, y, dep) = (&mut w[..n], &x[..n], &y[..n], &mut dep[..n]);
+    for ((w, &bx), &by) in w.iter_mut().zip(x).zip(y) {
         let (dx, dy) = (bx - fi, by - fj);
         let along = dx * dir[0] + dy * dir[1];
-        let x = if along > 0.0 {
-            along / (dx * dx + dy * dy)
-        } else {
-            0.0
-        };
-        w.push(x);
-        wsum += x;
+        let ahead = if along > 0.0 { along } else { 0.0 };
+        *w = ahead / (dx * dx + dy * dy);
     }
+    let mut acc = [0.0_f64; 4];
+    let chunks = w.chunks_exact(4);
+    let mut rest = 0.0;
+    for &v in chunks.remainder() {
+        rest += v;
+    }
+    for c in chunks {
+        for l in 0..4 {
+            acc[l] += c[l];
+        }
+    }
+    let wsum = (acc[0] + acc[1]) + (acc[2] + acc[3]) + rest;
     if wsum <= 0.0 {
         return 0.0;
     }
     let scale = volume / (h * h) / wsum;
-    for (&(b, _, _), &x) in border.iter().zip(w.iter()) {
-        if x > 0.0 {
-            dep[b] += scale * x;
-        }
+    // a zero weight adds +0.0 (the deposits hold no −0.0): the same sums as skipping it
+    for (d, &v) in dep.iter_mut().zip(w.iter()) {
+        *d += scale * v;
     }
     volume
 }
@@ -129,8 +207,7 @@ pub fn displace(
     nodes: &[Node],
     next: &mut [Node],
     flow: &[NodeFlow],
-    border: &mut Vec<(usize, f64, f64)>,
-    weights: &mut Vec<f64>,
+    border: &mut Border,
     dep: &mut [f64],
     c: &mut FlowCounters,
 ) {
@@ -139,22 +216,25 @@ pub fn displace(
     }
     // border: nodes out of contact touching a contact node (8-neighbourhood)
     border.clear();
-    let (ni, nj) = (win.ni as i64, win.nj as i64);
-    for k in 0..win.len() {
-        if contact[k] {
-            continue;
-        }
-        let (li, lj) = ((k % win.ni) as i64, (k / win.ni) as i64);
-        let touches = (-1..=1).any(|dj| {
-            (-1..=1).any(|di| {
-                let (a, b) = (li + di, lj + dj);
-                a >= 0 && b >= 0 && a < ni && b < nj && contact[(b * ni + a) as usize]
-            })
-        });
-        if touches {
-            border.push((k, li as f64, lj as f64));
+    let (ni, nj) = (win.ni, win.nj);
+    for lj in 0..nj {
+        let (b0, b1) = (lj.saturating_sub(1), (lj + 1).min(nj - 1));
+        for li in 0..ni {
+            let k = lj * ni + li;
+            if contact[k] {
+                continue;
+            }
+            let (a0, a1) = (li.saturating_sub(1), (li + 1).min(ni - 1));
+            let touches = (b0..=b1).any(|b| contact[b * ni + a0..=b * ni + a1].contains(&true));
+            if touches {
+                border.push(k, li, lj);
+            }
         }
     }
+    border.w.clear();
+    border.w.resize(border.node.len(), 0.0);
+    border.dep.clear();
+    border.dep.resize(border.node.len(), 0.0);
     let (mut displaced, mut compacted, mut deposited) = (0.0, 0.0, 0.0);
     for k in 0..win.len() {
         if !contact[k] {
@@ -172,16 +252,7 @@ pub fn displace(
             } else {
                 let dvh = dv * vh2 / v2;
                 let vhn = vh2.sqrt();
-                let placed = spread(
-                    win,
-                    h,
-                    border,
-                    k,
-                    [v[0] / vhn, v[1] / vhn],
-                    dvh,
-                    weights,
-                    dep,
-                );
+                let placed = spread(win, h, border, k, [v[0] / vhn, v[1] / vhn], dvh);
                 deposited += placed;
                 compacted += dv - placed;
                 if placed == 0.0 {
@@ -200,16 +271,7 @@ pub fn displace(
             if layer > 0.0 && vh2 > 0.0 {
                 let vhn = vh2.sqrt();
                 let vol = layer * h * h;
-                let placed = spread(
-                    win,
-                    h,
-                    border,
-                    k,
-                    [v[0] / vhn, v[1] / vhn],
-                    vol,
-                    weights,
-                    dep,
-                );
+                let placed = spread(win, h, border, k, [v[0] / vhn, v[1] / vhn], vol);
                 if placed > 0.0 {
                     next[k].z_ref -= layer;
                     c.excavated += placed;
@@ -217,11 +279,31 @@ pub fn displace(
             }
         }
     }
+    // into the window: each border node's deposit was summed in source order, as before
+    for (&b, &d) in border.node.iter().zip(&border.dep) {
+        dep[b] += d;
+    }
     c.displaced += displaced;
     c.compacted += compacted;
     c.deposited += deposited;
     c.residual = c.residual.max((displaced - compacted - deposited).abs());
 }
+
+/// Scratch of [`erode`]: the rectangle's nodes and a flag byte per node.
+#[derive(Debug, Clone, Default)]
+pub struct ErosionScratch {
+    nodes: Vec<Node>,
+    /// [`HELD`] and [`MATERIAL`] bits: the pair test reads these bytes, not the nodes.
+    flags: Vec<u8>,
+    /// The surface height against gravity of each node, kept equal to its formula from the
+    /// node (recomputed at every transfer).
+    heights: Vec<f64>,
+}
+
+/// Flag: an object holds the node this step (it takes part in no pair).
+const HELD: u8 = 1;
+/// Flag: the node holds material above z0 (z_ref > z0).
+const MATERIAL: u8 = 2;
 
 /// Erosion over a rectangle of nodes (read from and written back to the grid). `fixed`
 /// marks nodes held by an object this step. `up_b` is the world up direction in the base
@@ -234,19 +316,44 @@ pub fn erode(
     tan_psi: f64,
     up_b: [f64; 3],
     step: u32,
-    scratch: &mut Vec<Node>,
+    scratch: &mut ErosionScratch,
     c: &mut FlowCounters,
 ) {
+    let ErosionScratch {
+        nodes: scratch,
+        flags,
+        heights,
+    } = scratch;
     grid.read_window(win.i0, win.j0, win.ni, win.nj, scratch);
+    let has_material = |n: &Node| if n.z_ref > n.z0 { MATERIAL } else { 0 };
+    flags.clear();
+    flags.extend(
+        scratch
+            .iter()
+            .map(|n| has_material(n) | if n.stamp == step { HELD } else { 0 }),
+    );
     let (ni, nj) = (win.ni, win.nj);
-    let node_xy = |k: usize| ((k % ni) as f64 * h, (k / ni) as f64 * h);
-    // height against gravity of a node's surface
-    let height = |n: &Node, k: usize| {
-        let (x, y) = node_xy(k);
+    // height against gravity of the surface of local node (li, lj)
+    let height = |n: &Node, li: usize, lj: usize| {
+        let (x, y) = (li as f64 * h, lj as f64 * h);
         x * up_b[0] + y * up_b[1] + (n.z_ref - n.z_p) * up_b[2]
     };
+    heights.clear();
+    for lj in 0..nj {
+        for li in 0..ni {
+            heights.push(height(&scratch[lj * ni + li], li, lj));
+        }
+    }
     // neighbour offsets: east, north, north-east, north-west
     let pairs: [(i64, i64); 4] = [(1, 0), (0, 1), (1, 1), (-1, 1)];
+    // horizontal distance of each pair: the node offset without its component along up,
+    // and the rise tan ψ allows over it
+    let runs = pairs.map(|(di, dj)| {
+        let (dx, dy) = (di as f64 * h, dj as f64 * h);
+        let along = dx * up_b[0] + dy * up_b[1];
+        (dx * dx + dy * dy - along * along).max(1e-24).sqrt()
+    });
+    let rises = runs.map(|run| tan_psi * run);
     let mut moved_total = 0.0;
     let mut residual = 0.0_f64;
     let mut sweeps = 0;
@@ -254,47 +361,59 @@ pub fn erode(
         sweeps += 1;
         residual = 0.0_f64;
         let mut moved = 0.0;
-        for k in 0..scratch.len() {
-            let (li, lj) = ((k % ni) as i64, (k / ni) as i64);
-            for &(di, dj) in &pairs {
-                let (a, b) = (li + di, lj + dj);
-                if a < 0 || b < 0 || a >= ni as i64 || b >= nj as i64 {
+        for lj in 0..nj {
+            for li in 0..ni {
+                let k = lj * ni + li;
+                // a node held by an object this step takes part in no pair
+                if flags[k] & HELD != 0 {
                     continue;
                 }
-                let m = (b as usize) * ni + a as usize;
-                // only material above z0 moves: a pair with none on either side is settled
-                if (scratch[k].z_ref <= scratch[k].z0 && scratch[m].z_ref <= scratch[m].z0)
-                    || scratch[k].stamp == step
-                    || scratch[m].stamp == step
-                {
-                    continue;
+                for ((&(di, dj), &run), &rise) in pairs.iter().zip(&runs).zip(&rises) {
+                    let (a, b) = (li as i64 + di, lj + dj as usize);
+                    if a < 0 || b >= nj || a >= ni as i64 {
+                        continue;
+                    }
+                    let a = a as usize;
+                    let m = b * ni + a;
+                    // only material above z0 moves: a pair with none on either side is settled
+                    if (flags[k] | flags[m]) & MATERIAL == 0 || flags[m] & HELD != 0 {
+                        continue;
+                    }
+                    let (hk, hm) = (heights[k], heights[m]);
+                    let (up, lo, dh) = if hk >= hm {
+                        (k, m, hk - hm)
+                    } else {
+                        (m, k, hm - hk)
+                    };
+                    let excess = dh - rise;
+                    if excess <= 0.0 {
+                        continue;
+                    }
+                    let material = scratch[up].z_ref - scratch[up].z0;
+                    if material <= 0.0 {
+                        continue;
+                    }
+                    // moving half the excess levels the pair; never more than the material
+                    // above z0 (a pair whose upper node gives all it holds is settled: it
+                    // counts no residual)
+                    let level = 0.5 * excess / up_b[2].max(1e-6);
+                    if level < material {
+                        residual = residual.max(excess / run);
+                    }
+                    let t = level.min(material);
+                    scratch[up].z_ref -= t;
+                    scratch[lo].z_ref += t;
+                    flags[up] = (flags[up] & HELD) | has_material(&scratch[up]);
+                    flags[lo] = (flags[lo] & HELD) | has_material(&scratch[lo]);
+                    let ((ui, uj), (wi, wj)) = if up == k {
+                        ((li, lj), (a, b))
+                    } else {
+                        ((a, b), (li, lj))
+                    };
+                    heights[up] = height(&scratch[up], ui, uj);
+                    heights[lo] = height(&scratch[lo], wi, wj);
+                    moved += t * h * h;
                 }
-                let (hk, hm) = (height(&scratch[k], k), height(&scratch[m], m));
-                let (up, lo, dh) = if hk >= hm {
-                    (k, m, hk - hm)
-                } else {
-                    (m, k, hm - hk)
-                };
-                // horizontal distance: the node offset without its component along up
-                let (dx, dy) = (di as f64 * h, dj as f64 * h);
-                let along = dx * up_b[0] + dy * up_b[1];
-                let run = (dx * dx + dy * dy - along * along).max(1e-24).sqrt();
-                let excess = dh - tan_psi * run;
-                let material = scratch[up].z_ref - scratch[up].z0;
-                if excess <= 0.0 || material <= 0.0 {
-                    continue;
-                }
-                // moving half the excess levels the pair; never more than the material above
-                // z0 (a pair whose upper node gives all it holds is settled: it counts no
-                // residual)
-                let level = 0.5 * excess / up_b[2].max(1e-6);
-                if level < material {
-                    residual = residual.max(excess / run);
-                }
-                let t = level.min(material);
-                scratch[up].z_ref -= t;
-                scratch[lo].z_ref += t;
-                moved += t * h * h;
             }
         }
         moved_total += moved;
