@@ -102,6 +102,12 @@ pub struct ScmOptions {
     pub soil_flow: bool,
     pub erosion: bool,
     pub slip_sinkage: SlipSinkage,
+    /// Rankine passive pressure on wheels' side walls (`contact::scm::side_wall`). Default
+    /// false: on, it changes the path of the whole-rover drawbar runs at s = 0.5 enough to
+    /// break the multi-pass ordering of `mobility::rear_wheels_in_the_front_wheels_ruts_…`
+    /// (exomars rear-left R/N 0.66 against the front's 0.56, while the walls' own work over
+    /// the run is 2 J), and it does not yet give the rut guidance it was built for.
+    pub side_walls: bool,
 }
 
 /// Resolution settings; `None` means derived from the model (wheel size, grousers, speed).
@@ -494,6 +500,7 @@ fn resolve_scm(spec: &spec::ScmSpec, src: &SourceFile, errs: &mut Vec<InputError
         force_law: [ForceLaw::BekkerJanosi, ForceLaw::Dlr2010][fl],
         soil_flow: spec.soil_flow.unwrap_or(true),
         erosion: spec.erosion.unwrap_or(true),
+        side_walls: spec.side_walls.unwrap_or(false),
         slip_sinkage: [
             SlipSinkage::Off,
             SlipSinkage::Empirical,

@@ -79,6 +79,9 @@ pub fn build_scm(
         None => BaseShape::Flat,
     };
     let grid = SoilGrid::new(grid_spacing, base)?;
+    // γ = ρ g cos β: the soil's weight per volume along the base normal (side walls)
+    let n_base = grid.rot_wb() * nalgebra::Vector3::z();
+    let unit_weight = soil.density * (-scene.gravity_w()).dot(&n_base).max(0.0);
     let (z_s, b) = reference_sinkage(model, scene, soil);
     if let Some(w) = soil.plate_width_warning(b) {
         warnings.push(w);
@@ -149,6 +152,7 @@ pub fn build_scm(
                     _ => None,
                 })
                 .collect(),
+            unit_weight,
         },
         objects.len(),
     ))

@@ -194,6 +194,9 @@ pub struct ScmSpec {
     /// `off`, `empirical` (default) or `excavation`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub slip_sinkage: Option<String>,
+    /// Passive earth pressure on wheels' side walls. Default false.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub side_walls: Option<bool>,
 }
 
 /// `[plate]` in a scene.

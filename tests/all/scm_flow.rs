@@ -1,10 +1,11 @@
 //! Soil Contact Model, part 2: soil flow — volume bookkeeping, erosion to repose, no
-//! avalanche of a steep base, bulldozing, multi-pass, lateral guidance in ruts, slip-sinkage,
-//! and the deformed-soil outputs.
+//! avalanche of a steep base, bulldozing, multi-pass, side-wall pressure in ruts,
+//! slip-sinkage, and the deformed-soil outputs.
 
 use std::path::Path;
 
 use regolith::contact::scm::raster::Window;
+use regolith::contact::scm::side_wall::Rankine;
 use regolith::contact::scm::soil_flow::{EROSION_TOLERANCE, FlowCounters, erode};
 use regolith::design::Design;
 use regolith::model::Model;
@@ -17,6 +18,50 @@ use crate::support::{assert_abs, assert_rel, repo_path};
 fn single_wheel() -> Model {
     Model::compile(&Design::load(&repo_path("designs/single-wheel/single-wheel.toml")).unwrap())
         .unwrap()
+}
+
+/// The single-wheel bed with a lateral slide (`test_bed.lateral_joint = "carriage_y"`, +y,
+/// 1 kg) between the carriage and the vertical slide, held at `rig.lateral_speed`.
+fn single_wheel_with_lateral_slide() -> Model {
+    let urdf = std::fs::read_to_string(repo_path("designs/single-wheel/single-wheel.urdf"))
+        .unwrap()
+        .replace(
+            "<parent link=\"carriage\"/>\n    <child link=\"slide\"/>",
+            "<parent link=\"lateral\"/>\n    <child link=\"slide\"/>",
+        )
+        .replace(
+            "</robot>",
+            r#"  <link name="lateral">
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="1"/>
+      <inertia ixx="0.004167" ixy="0" ixz="0" iyy="0.004167" iyz="0" izz="0.001667"/>
+    </inertial>
+  </link>
+  <joint name="carriage_y" type="prismatic">
+    <parent link="carriage"/>
+    <child link="lateral"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/>
+    <limit lower="-1" upper="1" effort="10000" velocity="1"/>
+  </joint>
+</robot>"#,
+        );
+    assert!(
+        urdf.contains("<parent link=\"lateral\"/>"),
+        "the slide was not re-parented"
+    );
+    let toml = std::fs::read_to_string(repo_path("designs/single-wheel/single-wheel.toml"))
+        .unwrap()
+        .replace("single-wheel.urdf", "robot.urdf")
+        .replace(
+            "vertical_joint = \"slide_z\"",
+            "vertical_joint = \"slide_z\"\nlateral_joint = \"carriage_y\"",
+        );
+    let path = crate::support::write_design("lateral-slide", &urdf, &toml);
+    let model = Model::compile(&Design::load(&path).unwrap()).unwrap();
+    assert!(model.lateral_dof.is_some(), "no lateral slide");
+    model
 }
 
 fn scene(text: &str) -> Scene {
@@ -349,6 +394,118 @@ fn a_second_pass_in_its_own_rut_meets_little_compaction_resistance() {
     assert!(
         rc(&second) < rc(&first),
         "with the default k_e the second pass met more compaction resistance"
+    );
+}
+
+#[test]
+fn a_wheel_sliding_sideways_in_its_rut_meets_the_rut_walls_passive_pressure() {
+    // A towed wheel (lunar-nominal, 62.1 N, 0.1 m/s) makes a rut in a straight first pass;
+    // the same run restarted on the deformed soil then slides sideways at 5 mm/s (a 2.9° slip
+    // angle) in it; the same slide on fresh soil is the reference. The SCM's vertical rays
+    // never reach the rim's side faces: without the side-wall term the rut wall gives no
+    // lateral normal force and the lateral force is the rim's Janosi shear alone.
+    let model = single_wheel_with_lateral_slide();
+    let v_lat = 0.005;
+    let text = |lateral: f64, walls: bool| {
+        wheel_text(
+            &model,
+            &format!("towed = true\nlateral_speed = {lateral}"),
+            &format!("soil_flow = true\nerosion = true\nside_walls = {walls}"),
+        )
+    };
+    // [walls on, off][fresh, rut, straight first pass]
+    let mut lateral = [[0.0; 3]; 2];
+    let mut resistance = [[0.0; 3]; 2];
+    let mut sinkage = [[0.0; 3]; 2];
+    let mut wall_work = [[0.0; 3]; 2];
+    for (k, walls) in [true, false].into_iter().enumerate() {
+        let straight = scene(&text(0.0, walls));
+        let sliding = scene(&text(v_lat, walls));
+        let mut sim = Simulation::new(&model, &sliding, SimOptions::default()).unwrap();
+        run_to_end(&mut sim);
+        wall_work[k][0] = sim.scm().unwrap().counters.side_wall_dissipated_j;
+        let fresh = sim.finish();
+        let mut sim = Simulation::new(&model, &straight, SimOptions::default()).unwrap();
+        run_to_end(&mut sim);
+        wall_work[k][2] = sim.scm().unwrap().counters.side_wall_dissipated_j;
+        let first = sim.snapshot();
+        sim.restart_with_scene(&sliding);
+        run_to_end(&mut sim);
+        wall_work[k][1] = sim.scm().unwrap().counters.side_wall_dissipated_j - wall_work[k][2];
+        let rut = sim.finish();
+        for (c, out) in [&fresh, &rut, &first].into_iter().enumerate() {
+            // the soil pushes the wheel against the slide (−y)
+            lateral[k][c] = -mean(out, "lateral_force_n");
+            resistance[k][c] = -mean(out, "drawbar_pull_n");
+            sinkage[k][c] = mean(out, "sinkage_m.wheel");
+        }
+        eprintln!(
+            "side walls {walls}: lateral force fresh {:.3} N, rut {:.3} N (rut/fresh {:.2}); \
+             straight first pass {:.3} N; motion resistance fresh {:.3} N, rut {:.3} N, first \
+             pass {:.3} N; sinkage fresh {:.2} mm, rut {:.2} mm, first pass {:.2} mm; wall work \
+             fresh {:.4} J, rut {:.4} J, first pass {:.4} J",
+            lateral[k][0],
+            lateral[k][1],
+            lateral[k][1] / lateral[k][0],
+            lateral[k][2],
+            resistance[k][0],
+            resistance[k][1],
+            resistance[k][2],
+            sinkage[k][0] * 1e3,
+            sinkage[k][1] * 1e3,
+            sinkage[k][2] * 1e3,
+            wall_work[k][0],
+            wall_work[k][1],
+            wall_work[k][2]
+        );
+    }
+    // Rankine's passive force on the rut wall the rim slides into, without berms: the wall
+    // stands z_w(x) = z − x²/2r above the rim (z the wheel's sinkage below z0) over
+    // |x| < √(2 r z), ahead of and behind the bottom
+    let soil = regolith::terrain::lookup("lunar-nominal").unwrap();
+    let rankine = Rankine::new(&soil, soil.density * 1.62);
+    let (r, z) = (0.25, sinkage[0][1]);
+    let half = (2.0 * r * z).sqrt();
+    let steps = 2000;
+    let closed_form: f64 = (0..steps)
+        .map(|s| {
+            let x = -half + (s as f64 + 0.5) * 2.0 * half / steps as f64;
+            rankine.per_length(z - x * x / (2.0 * r)).0 * 2.0 * half / steps as f64
+        })
+        .sum();
+    let wall = lateral[0][1] - lateral[1][1];
+    eprintln!(
+        "rut wall force (walls on − off) {wall:.3} N; Rankine on a berm-free wall of the rut's \
+         sinkage {:.2} mm: {closed_form:.3} N (×{:.2}); fresh soil: {:.3} N",
+        z * 1e3,
+        wall / closed_form,
+        lateral[0][0] - lateral[1][0]
+    );
+    // at least the berm-free wall; berms (flow deposits beside the rim) add up to as much again
+    assert!(
+        (0.9..=2.0).contains(&(wall / closed_form)),
+        "rut wall force {wall:.4} N is not within [0.9, 2.0] × Rankine's {closed_form:.4} N"
+    );
+    // with the term off a rut wall gives nothing: the rim shear alone, lower in the rut (its
+    // second-pass patch is shorter, so each node's lateral shear displacement is smaller)
+    assert!(
+        lateral[1][1] < lateral[1][0],
+        "without side walls the rut's lateral force {:.4} N is not below fresh soil's {:.4} N",
+        lateral[1][1],
+        lateral[1][0]
+    );
+    // a wheel rolling straight moves along its side walls: the term gives nothing
+    assert_rel(
+        "straight first pass: motion resistance with side walls (N) = without",
+        resistance[0][2],
+        resistance[1][2],
+        1e-12,
+    );
+    assert_abs(
+        "straight first pass: side-wall work (J)",
+        wall_work[0][2],
+        0.0,
+        0.0,
     );
 }
 

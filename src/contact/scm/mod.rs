@@ -10,7 +10,9 @@
 //! 3. pressure (`pressure.rs`): γ and the elastic–plastic Bekker law;
 //! 4. shear (`shear.rs`): node-fixed Janosi displacement and Mohr–Coulomb shear stress;
 //! 5. forces: F_i = dA_i (σ_i (−n) + τ_i t_i) at the ray hit, dA_i = h² / max(−n·n_base, cos 75°)
-//!    (`bekker-janosi`), or the seed's literal formula (`dlr-2010`).
+//!    (`bekker-janosi`), or the seed's literal formula (`dlr-2010`);
+//! 6. side walls (`side_wall.rs`, `scm.side_walls`): Rankine passive pressure on a wheel's
+//!    side faces from the soil standing beside it, which the vertical rays cannot reach.
 //!
 //! `evaluate` reads only the committed soil and stages the new node states; `commit` writes
 //! them after the integrator has moved the bodies (DESIGN.md §5 step order).
@@ -19,6 +21,7 @@ pub mod patch;
 pub mod pressure;
 pub mod raster;
 pub mod shear;
+pub mod side_wall;
 pub mod soil_flow;
 
 use std::time::Instant;
@@ -29,8 +32,9 @@ use self::patch::Patch;
 use self::pressure::{GammaScratch, PressureLaw, gamma_exponent, gamma_patch, gamma_sharpening};
 use self::raster::{NO_HIT, Window, rasterise};
 use self::shear::ShearLaw;
+use self::side_wall::{Rankine, WallState, WallWheel};
 use self::soil_flow::{FlowCounters, NodeFlow};
-use super::{ContactModel, ContactObject, ObjectForce};
+use super::{ContactModel, ContactObject, ObjectForce, ObjectKind};
 use crate::dynamics::Kinematics;
 use crate::scene::{ForceLaw, PressureDistribution, ScmOptions, SlipSinkage};
 use crate::terrain::{BaseShape, Node, Soil, SoilGrid};
@@ -56,6 +60,9 @@ pub struct ScmConfig {
     pub wheel_radius: Vec<Option<f64>>,
     /// Width of each wheel object (m), the Bekker width before a patch has been seen.
     pub wheel_width: Vec<Option<f64>>,
+    /// Unit weight of the soil along the base normal, γ = ρ g cos β (N/m³), for the side
+    /// walls' passive pressure.
+    pub unit_weight: f64,
 }
 
 /// Per-stage counters and timers (`--stats`).
@@ -90,6 +97,9 @@ pub struct ScmCounters {
     pub time_pressure_s: f64,
     pub time_forces_s: f64,
     pub time_commit_s: f64,
+    /// Wall-node-steps with a side-wall force, and the side walls' plastic work (J).
+    pub side_wall_nodes: u64,
+    pub side_wall_dissipated_j: f64,
 }
 
 /// Scratch of one object, reused every step.
@@ -121,6 +131,8 @@ struct ObjScratch {
     /// Flexible rim: deflection of each segment (m), and scratch.
     flex_delta: Vec<f64>,
     flex_nodes: Vec<(u16, u32, f64, f64)>,
+    /// Side-wall mobilisation, carried by node.
+    walls: WallState,
 }
 
 /// The last γ field computed for an object, carried over while the patch barely moves.
@@ -543,6 +555,36 @@ impl ContactModel for ScmContact {
                     let z = (node.z_ref - o.z[q]).max(0.0);
                     o.zn[q] = if n_exp == 1.0 { z } else { z.powf(n_exp) };
                 }
+            }
+            // side walls (stage 6), before the contact test: a wheel just off its rut floor
+            // still has the rut walls beside it
+            if let (true, ObjectKind::Wheel(_), Some(width)) = (
+                cfg.options.side_walls,
+                obj.kind,
+                cfg.wheel_width.get(k).copied().flatten(),
+            ) {
+                let wheel = WallWheel {
+                    body: obj.body,
+                    pose_wo: &pose_wo,
+                    width,
+                };
+                let walls = side_wall::side_walls(
+                    &wheel,
+                    &o.win,
+                    &o.tri,
+                    &o.z,
+                    &o.nodes,
+                    kin,
+                    &rot_wb,
+                    h,
+                    dt,
+                    &Rankine::new(soil, cfg.unit_weight),
+                    &mut o.walls,
+                    &mut forces[k],
+                );
+                forces[k].dissipated_j += walls.dissipated_j;
+                counters.side_wall_nodes += walls.loaded_nodes as u64;
+                counters.side_wall_dissipated_j += walls.dissipated_j;
             }
             if !any {
                 continue;
@@ -1044,6 +1086,14 @@ impl ContactModel for ScmContact {
             (
                 "scm.flow.erosion_capped_steps".into(),
                 self.flow.erosion_capped as f64,
+            ),
+            (
+                "scm.side_wall.loaded_nodes".into(),
+                c.side_wall_nodes as f64,
+            ),
+            (
+                "scm.side_wall.dissipated_j".into(),
+                c.side_wall_dissipated_j,
             ),
             ("scm.gamma_computed".into(), c.gamma_computed as f64),
             ("scm.gamma_reused".into(), c.gamma_reused as f64),
