@@ -311,22 +311,15 @@ impl Bvh {
         if self.nodes.is_empty() {
             return;
         }
-        let below = |b: &Aabb| {
-            // the box corner furthest along −n
+        // is the box corner furthest along −n (`far` false) or +n (`far` true) below the
+        // plane? The −n corner: some of the box is; the +n corner: every vertex in it is
+        // (rounding is monotone, so no vertex's computed distance exceeds the corner's)
+        let corner_below = |b: &Aabb, far: bool| {
+            let pick = |n: f64, lo: f64, hi: f64| if (n > 0.0) != far { lo } else { hi };
             let c = Point3::new(
-                if normal.x > 0.0 { b.min.x } else { b.max.x },
-                if normal.y > 0.0 { b.min.y } else { b.max.y },
-                if normal.z > 0.0 { b.min.z } else { b.max.z },
-            );
-            (c - point).dot(normal) < 0.0
-        };
-        // the corner furthest along +n below the plane: every vertex in the box is (rounding
-        // is monotone, so no vertex's computed distance exceeds the corner's)
-        let wholly_below = |b: &Aabb| {
-            let c = Point3::new(
-                if normal.x > 0.0 { b.max.x } else { b.min.x },
-                if normal.y > 0.0 { b.max.y } else { b.min.y },
-                if normal.z > 0.0 { b.max.z } else { b.min.z },
+                pick(normal.x, b.min.x, b.max.x),
+                pick(normal.y, b.min.y, b.max.y),
+                pick(normal.z, b.min.z, b.max.z),
             );
             (c - point).dot(normal) < 0.0
         };
@@ -336,12 +329,12 @@ impl Bvh {
             sp -= 1;
             let i = stack[sp] as usize;
             let node = &self.nodes[i];
-            if !below(&node.bounds) {
+            if !corner_below(&node.bounds, false) {
                 continue;
             }
             if node.is_leaf() {
                 let tris = &self.order[node.index as usize..(node.index + node.count) as usize];
-                if wholly_below(&node.bounds) {
+                if corner_below(&node.bounds, true) {
                     out.extend_from_slice(tris);
                     continue;
                 }

@@ -103,10 +103,11 @@ pub struct ScmOptions {
     pub erosion: bool,
     pub slip_sinkage: SlipSinkage,
     /// Rankine passive pressure on wheels' side walls (`contact::scm::side_wall`). Default
-    /// false: on, it changes the path of the whole-rover drawbar runs at s = 0.5 enough to
-    /// break the multi-pass ordering of `mobility::rear_wheels_in_the_front_wheels_ruts_…`
-    /// (exomars rear-left R/N 0.66 against the front's 0.56, while the walls' own work over
-    /// the run is 2 J), and it does not yet give the rut guidance it was built for.
+    /// false: on, it changes the path of the whole-rover drawbar runs at s = 0.5 (exomars
+    /// rear-left R/N 0.66 against the front's 0.56, while the walls' own work over the run
+    /// is 2 J; that comparison is chaotic there and no longer asserted), it has not been
+    /// through the whole suite switched on, and it does not yet give the rut guidance it was
+    /// built for.
     pub side_walls: bool,
 }
 

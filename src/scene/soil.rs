@@ -152,7 +152,7 @@ pub fn build_scm(
                     _ => None,
                 })
                 .collect(),
-            unit_weight,
+            rankine: crate::contact::scm::side_wall::Rankine::new(soil, unit_weight),
         },
         objects.len(),
     ))

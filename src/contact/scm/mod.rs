@@ -60,9 +60,9 @@ pub struct ScmConfig {
     pub wheel_radius: Vec<Option<f64>>,
     /// Width of each wheel object (m), the Bekker width before a patch has been seen.
     pub wheel_width: Vec<Option<f64>>,
-    /// Unit weight of the soil along the base normal, γ = ρ g cos β (N/m³), for the side
-    /// walls' passive pressure.
-    pub unit_weight: f64,
+    /// The soil's Rankine passive resistance (γ = ρ g cos β along the base normal), for the
+    /// side walls.
+    pub rankine: Rankine,
 }
 
 /// Per-stage counters and timers (`--stats`).
@@ -597,7 +597,7 @@ impl ContactModel for ScmContact {
                     h,
                     dt,
                     &law,
-                    (soil.k_c / b_prev + soil.k_phi).max(0.0),
+                    soil.bekker_k(b_prev).max(0.0),
                     n_exp,
                 );
             }
@@ -638,7 +638,7 @@ impl ContactModel for ScmContact {
                     &rot_wb,
                     h,
                     dt,
-                    &Rankine::new(soil, cfg.unit_weight),
+                    &cfg.rankine,
                     &mut o.walls,
                     &mut forces[k],
                 );
@@ -701,11 +701,8 @@ impl ContactModel for ScmContact {
             }
             // Bekker stiffness k_c/b_eff + k_phi of each patch
             o.patch_k.clear();
-            o.patch_k.extend(
-                o.patches
-                    .iter()
-                    .map(|p| (soil.k_c / p.b_eff + soil.k_phi).max(0.0)),
-            );
+            o.patch_k
+                .extend(o.patches.iter().map(|p| soil.bekker_k(p.b_eff).max(0.0)));
             // mean Bekker pressure with γ = 1 per patch (the γ exponent needs it)
             for &(q, _, _) in &o.cnodes {
                 let l = o.label[q] as usize;
