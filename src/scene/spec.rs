@@ -197,6 +197,14 @@ pub struct ScmSpec {
     /// Passive earth pressure on wheels' side walls. Default false.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub side_walls: Option<bool>,
+    /// Steep faces (grousers, walls) press the soil beside them at most with its passive
+    /// earth pressure. Default false.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub passive_faces: Option<bool>,
+    /// Deposited and eroded soil stays loose until pressed, and keeps out of the room under
+    /// an object. Default false.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub loose_deposits: Option<bool>,
 }
 
 /// `[plate]` in a scene.

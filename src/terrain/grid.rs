@@ -62,6 +62,11 @@ pub struct Node {
     pub z_p: f64,
     /// The pressure the node has yielded at (Pa).
     pub sigma_y: f64,
+    /// Thickness (m) of loose soil on top of the column: deposited or eroded onto it and not
+    /// yet pressed into the soil below (DESIGN.md §6.8). It is part of z_ref − z_p.
+    pub loose: f64,
+    /// How far that loose layer has been pressed so far (m): its own Bekker sinkage.
+    pub loose_sink: f64,
     /// Janosi shear displacement j (m), a 3-vector in the world frame.
     pub shear: [f64; 3],
     /// Whether an object was in contact at this node when last committed.
@@ -79,6 +84,8 @@ impl Node {
             z_ref: z0,
             z_p: 0.0,
             sigma_y: 0.0,
+            loose: 0.0,
+            loose_sink: 0.0,
             shear: [0.0; 3],
             in_contact: false,
             stamp: 0,
@@ -96,6 +103,8 @@ impl Node {
         self.z_ref == z0
             && self.z_p == 0.0
             && self.sigma_y == 0.0
+            && self.loose == 0.0
+            && self.loose_sink == 0.0
             && self.shear == [0.0; 3]
             && !self.in_contact
             && self.stamp == 0

@@ -157,11 +157,12 @@ fn displaced_volume_is_compacted_or_deposited_exactly_and_erosion_reaches_repose
         f.displaced,
         1e-9,
     );
-    // erosion only moves soil: the volume above z0 is what was deposited
+    // erosion only moves soil: the volume above z0 is what was deposited, less the loose soil
+    // pressed out again (none unless `scm.loose_deposits`)
     assert_rel(
         "volume above z0 after erosion (m³)",
         volume_above_z0(&scm.grid),
-        f.deposited,
+        f.deposited - f.pressed,
         1e-9,
     );
     // no pair whose upper node holds material above z0 is steeper than repose (+ tolerance)
@@ -214,7 +215,9 @@ fn a_base_slope_steeper_than_repose_does_not_avalanche() {
     let slope = 40f64.to_radians();
     let mut grid = SoilGrid::new(0.01, BaseShape::Plane { slope }).unwrap();
     for i in 0..3 {
-        grid.node_mut(20 + i, 20).z_ref += 0.004;
+        let n = grid.node_mut(20 + i, 20);
+        n.z_ref += 0.004;
+        n.loose += 0.004;
     }
     let before = volume_above_z0(&grid);
     let win = Window {
@@ -234,6 +237,8 @@ fn a_base_slope_steeper_than_repose_does_not_avalanche() {
             32f64.to_radians().tan(),
             [up.x, up.y, up.z],
             1,
+            None,
+            true,
             &mut scratch,
             &mut c,
         );

@@ -272,6 +272,8 @@ const GROUSERS: &str = "{ count = 16, height = 0.01, thickness = 0.008 }";
 /// over the window, grid spacing, trapped-soil area per step).
 struct DrawbarRun {
     dp: f64,
+    /// Mean drive torque (N·m).
+    torque: f64,
     series: Vec<(f64, f64)>,
     spacing: f64,
     trapped_area: f64,
@@ -279,6 +281,11 @@ struct DrawbarRun {
 }
 
 fn drawbar(soil: &str, s: f64, grousers: bool, grid: Option<f64>) -> DrawbarRun {
+    drawbar_with(soil, s, grousers, grid, "")
+}
+
+/// [`drawbar`] with `extra` appended to the scene (an `[scm]` table, say).
+fn drawbar_with(soil: &str, s: f64, grousers: bool, grid: Option<f64>, extra: &str) -> DrawbarRun {
     let mut d = Design::load(&repo_path("designs/single-wheel/single-wheel.toml")).unwrap();
     if grousers {
         let v: toml::Value =
@@ -301,7 +308,8 @@ load = 150.0
 speed = 0.2
 settle = 1.0
 ramp = 0.5
-{grid}"#
+{grid}
+{extra}"#
     );
     let scene = Scene::from_text(Path::new("inline-scene.toml"), &text).unwrap();
     let options = SimOptions {
@@ -330,6 +338,7 @@ ramp = 0.5
         .collect();
     DrawbarRun {
         dp: out.stats["drawbar_pull_n"].mean,
+        torque: out.stats["drive_torque_nm.drive"].mean,
         series,
         spacing,
         trapped_area,
@@ -420,6 +429,52 @@ const HELD_LOSS: f64 = 0.03;
 #[test]
 fn grousers_raise_drawbar_pull_on_mss_d_within_the_stated_band() {
     check_gain_band("mss-d", 13.4, &[0.5, 0.7, 0.9]);
+}
+
+/// The runaway of a grousered wheel slipping at 90 % on mss-d, and what ends it
+/// (`scm.loose_deposits`, `scm.passive_faces`, both off by default). By default the grousers
+/// dig a hole whose walls the Bekker law holds at the column's strength at that depth
+/// (100–200 kPa on a grouser's face), and the soil thrown onto the rut is recompressed as
+/// stiff as the soil under it: the wheel pulls DP/W = 1.53 (317 N, 88 N·m; measured), far
+/// above tan φ + c A / W = 0.63, its load swinging between 30 and 430 N and its torque at
+/// times at the drive's limit. With both switches the face is held to the passive earth
+/// pressure of the soil it pushes and the deposits stay loose: measured DP/W 0.31 (65 N,
+/// 24 N·m), 93 % of T / r_tip and below the Coulomb limit tan φ + c A / W plus the passive
+/// resistance of the grouser faces (Rankine with the wheel's ground pressure as surcharge,
+/// bounded here by 0.2 W); the wheel digs in (slip-sinkage) rather than running away.
+#[test]
+fn a_grousered_wheel_slipping_at_90_percent_is_held_to_coulomb_with_loose_deposits_and_passive_faces()
+ {
+    let h = grouser_grid(1.0);
+    let scm = "[scm]\nloose_deposits = true\npassive_faces = true\n";
+    let (off, on) = rayon::join(
+        || drawbar("mss-d", 0.9, true, Some(h)),
+        || drawbar_with("mss-d", 0.9, true, Some(h), scm),
+    );
+    let r_tip = 0.26;
+    let coulomb = 32f64.to_radians().tan() + 0.2;
+    for (name, r) in [("default", &off), ("loose deposits, passive faces", &on)] {
+        eprintln!(
+            "mss-d s = 0.9, grousered, {name}: DP {:.2} N (DP/W {:.4}), torque {:.2} N·m, \
+             T/r_tip {:.2} N",
+            r.dp,
+            r.dp / r.load,
+            r.torque,
+            r.torque / r_tip
+        );
+    }
+    assert!(
+        on.dp < on.torque / r_tip,
+        "DP {:.2} N exceeds T / r_tip = {:.2} N",
+        on.dp,
+        on.torque / r_tip
+    );
+    assert!(
+        on.dp / on.load < coulomb,
+        "DP/W {:.4} exceeds tan φ + 0.2 = {coulomb:.4}",
+        on.dp / on.load
+    );
+    assert!(on.dp > 0.0, "DP {:.2} N: the wheel does not pull", on.dp);
 }
 
 #[test]

@@ -79,6 +79,8 @@ pub struct ScmCounters {
     pub clamp_k_c: u64,
     /// Node-steps that yielded.
     pub yielded_nodes: u64,
+    /// Node-steps whose steep face was held to the passive earth pressure.
+    pub passive_nodes: u64,
     /// Nodes where a lower object surface took the node from another object.
     pub shared_nodes: u64,
     /// Nodes written back.
@@ -131,8 +133,9 @@ struct ObjScratch {
     flex_delta: Vec<f64>,
     flex_nodes: Vec<(u16, u32, f64, f64)>,
     flex_sorted: Vec<(u16, u32, f64, f64)>,
-    /// The nodes of one segment that can carry pressure: (cos, v_n, z_ref − z, z_p, sigma_y).
-    flex_live: Vec<[f64; 5]>,
+    /// The nodes of one segment that can carry pressure: (cos, v_n, z_ref − z, z_p, sigma_y,
+    /// loose, loose_sink).
+    flex_live: Vec<[f64; 7]>,
     flex_start: Vec<u32>,
     flex_touched: Vec<bool>,
     /// Per patch: Bekker stiffness k_c/b_eff + k_phi, and a sum (scratch).
@@ -427,20 +430,34 @@ fn flex_soil(
             let node = &o.nodes[q as usize];
             let top = node.z_ref - o.z[q as usize];
             if top > node.z_p - 1e-12 {
-                o.flex_live.push([cos, v_n, top, node.z_p, node.sigma_y]);
+                o.flex_live.push([
+                    cos,
+                    v_n,
+                    top,
+                    node.z_p,
+                    node.sigma_y,
+                    node.loose,
+                    node.loose_sink,
+                ]);
             }
         }
         let live = &o.flex_live;
         let force = |d: f64| {
             let mut f = 0.0;
-            for &[cos, v_n, top, z_p, sigma_y] in live {
+            for &[cos, v_n, top, z_p, sigma_y, loose, loose_sink] in live {
                 let zi = top - d / cos;
                 if zi <= z_p {
                     continue;
                 }
                 let zn = if n_exp == 1.0 { zi } else { zi.powf(n_exp) };
-                let st = law.stress_with(zi, zn, z_p, sigma_y, k_bekker, v_n);
-                f += st.sigma * h * h / cos;
+                let sigma = if loose > 0.0 {
+                    law.stress_loose(zi, zn, z_p, sigma_y, loose, loose_sink, k_bekker, v_n)
+                        .stress
+                        .sigma
+                } else {
+                    law.stress_with(zi, zn, z_p, sigma_y, k_bekker, v_n).sigma
+                };
+                f += sigma * h * h / cos;
             }
             f
         };
@@ -464,6 +481,60 @@ fn flex_soil(
     let theta = down_o.x.atan2(-down_o.z).rem_euclid(std::f64::consts::TAU);
     let seg = ((theta / (std::f64::consts::TAU / s as f64)) as usize).min(s - 1);
     o.flex_delta[seg]
+}
+
+/// cos 45°: a facet steeper than this is a face that pushes the soil beside it, not one
+/// that bears on the soil below.
+const COS_STEEP: f64 = std::f64::consts::FRAC_1_SQRT_2;
+
+/// The most a steep face (a grouser's, a wall's) can press the soil beside it: Rankine's
+/// passive earth pressure at the depth of the contact point below the soil surface ahead,
+/// with that surface's load as surcharge, p = K_p (γ d + q) + 2 c √K_p (Rankine 1857, the
+/// cohesive term of Bell 1915).
+///
+/// The SCM's Bekker law is a bearing law: a node's pressure is what the soil column under a
+/// plate at that sinkage carries. A face steeper than 45° does not bear on the column, it
+/// pushes the soil beside it sideways, and soil pushed sideways fails in a passive wedge at
+/// a far lower pressure: a grouser of a wheel slipping at 90 % that has dug its hole
+/// 5 cm deep met 100–200 kPa of Bekker pressure on its face (the column's strength at
+/// that depth), and the wheel pulled 2.5 times its load. `q` is the object's node under
+/// test, `(i, j)` its grid node, `z_obj` the contact point's height, `push` the face
+/// normal's base-plane part (toward the soil). The soil ahead is the node one grid step
+/// along `push`: d is its surface height less z_obj (at least 0), and q is its Bekker
+/// pressure if the object presses it too (the rim's load on the soil a grouser pushes),
+/// else 0. Wall friction and the log-spiral wedge of a rough face are left out (Rankine's
+/// smooth wall: the lower bound); the face's Janosi shear acts along it as before.
+fn passive_face(
+    o: &ObjScratch,
+    r: &Rankine,
+    q: usize,
+    i: i64,
+    j: i64,
+    z_obj: f64,
+    push: [f64; 2],
+) -> f64 {
+    let len = push[0].abs().max(push[1].abs());
+    let (ia, ja) = if len > 0.0 {
+        (
+            i + (push[0] / len).round() as i64,
+            j + (push[1] / len).round() as i64,
+        )
+    } else {
+        (i, j)
+    };
+    let (surface, load) = if o.win.contains(ia, ja) {
+        let qa = o.win.index(ia, ja);
+        let load = if o.contact[qa] {
+            o.gamma[qa] * o.patch_k[o.label[qa] as usize] * o.zn[qa]
+        } else {
+            0.0
+        };
+        (o.nodes[qa].surface(), load)
+    } else {
+        (o.nodes[q].surface(), 0.0)
+    };
+    let d = (surface - z_obj).max(0.0);
+    r.k_p * (r.unit_weight * d + load) + 2.0 * r.cohesion * r.k_p.sqrt()
 }
 
 /// Slip of a wheel object (DESIGN.md §8): ω r_ref against the hub speed along its heading in
@@ -831,7 +902,35 @@ impl ContactModel for ScmContact {
                 let v = kin.point_velocity(obj.body, &x_w);
                 let v_n = v.dot(&n_base);
                 let kb = o.patch_k[l as usize];
-                let s = law.stress_with(z, o.zn[q], node.z_p, node.sigma_y, o.gamma[q] * kb, v_n);
+                let gk = o.gamma[q] * kb;
+                let (mut s, loose, loose_sink, pressed) = if node.loose > 0.0 {
+                    let ls = law.stress_loose(
+                        z,
+                        o.zn[q],
+                        node.z_p,
+                        node.sigma_y,
+                        node.loose,
+                        node.loose_sink,
+                        gk,
+                        v_n,
+                    );
+                    (ls.stress, ls.loose, ls.loose_sink, ls.pressed)
+                } else {
+                    let s = law.stress_with(z, o.zn[q], node.z_p, node.sigma_y, gk, v_n);
+                    (s, 0.0, 0.0, 0.0)
+                };
+                // a steep face (a grouser's, a wall's) pushes the soil beside it: at most the
+                // passive earth pressure there (see `passive_face`)
+                if cfg.options.passive_faces && -n_w.dot(&n_base) < COS_STEEP {
+                    let nb = rot_wb.inverse() * n_w;
+                    let cap = passive_face(o, &cfg.rankine, q, i, j, z_obj, [nb.x, nb.y]);
+                    if s.sigma > cap {
+                        s.sigma = cap;
+                        s.z_p = s.z_p.max(z);
+                        s.yielded = true;
+                        counters.passive_nodes += 1;
+                    }
+                }
                 if s.yielded {
                     counters.yielded_nodes += 1;
                 }
@@ -841,6 +940,7 @@ impl ContactModel for ScmContact {
                 // each increment and, on a fast first touch (a drop at 3 m/s onto mss-d),
                 // report 7 % more dissipation than the weight's work
                 dissipated += node.sigma_y.min(s.sigma) * (s.z_p - node.z_p) * h * h;
+                dissipated += s.sigma * pressed * h * h;
                 if !s.yielded && law.k_e.is_finite() {
                     let elastic = law.k_e * (z - node.z_p);
                     dissipated += (s.sigma - elastic).max(0.0) * (-v_n).max(0.0) * dt * h * h;
@@ -890,6 +990,9 @@ impl ContactModel for ScmContact {
                 let nn = &mut o.next[q];
                 nn.z_p = s.z_p;
                 nn.sigma_y = s.sigma_y;
+                nn.loose = loose;
+                nn.loose_sink = loose_sink;
+                nn.z_ref -= pressed;
                 nn.shear = [j_new.x, j_new.y, j_new.z];
                 nn.in_contact = true;
                 nn.stamp = step;
@@ -1022,6 +1125,7 @@ impl ContactModel for ScmContact {
                     opts.soil_flow,
                     excavation,
                     &o.contact,
+                    opts.loose_deposits.then_some(&o.z[..]),
                     &o.nodes,
                     &mut o.next,
                     &o.flow,
@@ -1044,6 +1148,9 @@ impl ContactModel for ScmContact {
                     }
                     if dep != 0.0 {
                         node.z_ref += dep;
+                        if opts.loose_deposits {
+                            node.loose += dep;
+                        }
                         if node.z_ref > self.max_ref {
                             self.max_ref = node.z_ref;
                         }
@@ -1073,6 +1180,9 @@ impl ContactModel for ScmContact {
                     tan_psi,
                     up_b,
                     self.step,
+                    opts.loose_deposits
+                        .then_some((&self.objs[k].win, &self.objs[k].z[..])),
+                    opts.loose_deposits,
                     &mut self.erosion_scratch,
                     &mut self.flow,
                 );
@@ -1113,6 +1223,7 @@ impl ContactModel for ScmContact {
             ("scm.clamp_b_min".into(), c.clamp_b_min as f64),
             ("scm.clamp_k_c".into(), c.clamp_k_c as f64),
             ("scm.yielded_nodes".into(), c.yielded_nodes as f64),
+            ("scm.passive_nodes".into(), c.passive_nodes as f64),
             ("scm.shared_nodes".into(), c.shared_nodes as f64),
             ("scm.committed_nodes".into(), c.committed_nodes as f64),
             ("scm.flow.displaced_m3".into(), self.flow.displaced),
@@ -1120,7 +1231,9 @@ impl ContactModel for ScmContact {
             ("scm.flow.deposited_m3".into(), self.flow.deposited),
             ("scm.flow.excavated_m3".into(), self.flow.excavated),
             ("scm.flow.eroded_m3".into(), self.flow.eroded),
+            ("scm.flow.pressed_m3".into(), self.flow.pressed),
             ("scm.flow.unplaced_m3".into(), self.flow.unplaced),
+            ("scm.flow.roofed_m3".into(), self.flow.roofed),
             (
                 "scm.flow.bookkeeping_residual_m3".into(),
                 self.flow.residual,

@@ -267,6 +267,18 @@ pub struct PressureLaw {
     pub damping: f64,
 }
 
+/// The outcome at one node of a column with a loose layer on top ([`PressureLaw::stress_loose`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LooseStress {
+    /// Stress, proposed plastic sinkage and yield pressure of the column.
+    pub stress: NodeStress,
+    /// Proposed loose thickness and its sinkage (m).
+    pub loose: f64,
+    pub loose_sink: f64,
+    /// Loose soil pressed out of the layer (m): z_ref falls by it.
+    pub pressed: f64,
+}
+
 /// The outcome at one node.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NodeStress {
@@ -285,6 +297,77 @@ impl PressureLaw {
     /// γ k (Pa/m^n), and `v_n` the object's velocity along the base normal (up positive).
     pub fn stress(&self, z: f64, z_p: f64, sigma_y: f64, gk: f64, v_n: f64) -> NodeStress {
         self.stress_with(z, z.max(0.0).powf(self.n), z_p, sigma_y, gk, v_n)
+    }
+
+    /// The stress at a node whose top `loose` metres are loose soil (deposited or eroded onto
+    /// it, DESIGN.md §6.8) pressed `loose_sink` so far, over soil that has yielded at
+    /// `sigma_y` with plastic sinkage `z_p`; `z` and `z_pow_n` as in [`PressureLaw::stress`].
+    ///
+    /// The loose layer is virgin soil of its own: an object pressing it `pen = z − z_p` below
+    /// the surface meets its Bekker pressure γ k (loose_sink + pen)^n, purely plastic (loose
+    /// sand hardly springs back), and the pressed soil leaves the layer (`pressed`: the caller
+    /// lowers z_ref by it, and the soil flow displaces it like any plastic increment). So the
+    /// soil below keeps its own sinkage reference: a deposit pressed back down does not make
+    /// it stronger. The layer is done when it is pressed through (the rest of the
+    /// penetration meets the soil below under its own law) or once its pressure reaches the
+    /// soil below's yield pressure (what is left of it joins that soil, which yields with it
+    /// from there on). Without this a deposit on a rut is as stiff as the compacted soil
+    /// under it (the unloading stiffness k_e takes it up to that soil's Bekker pressure at
+    /// the full depth), and a slipping grouser that throws soil onto the rut and presses it
+    /// again raises the soil's Bekker depth at every pass.
+    #[allow(clippy::too_many_arguments)]
+    pub fn stress_loose(
+        &self,
+        z: f64,
+        z_pow_n: f64,
+        z_p: f64,
+        sigma_y: f64,
+        loose: f64,
+        loose_sink: f64,
+        gk: f64,
+        v_n: f64,
+    ) -> LooseStress {
+        let pen = z - z_p;
+        if pen <= 0.0 {
+            return LooseStress {
+                stress: self.stress_with(z, z_pow_n, z_p, sigma_y, gk, v_n),
+                loose,
+                loose_sink,
+                pressed: 0.0,
+            };
+        }
+        if pen < loose {
+            let sink = loose_sink + pen;
+            let p = (gk * sink.powf(self.n)).max(0.0);
+            if p < sigma_y {
+                return LooseStress {
+                    stress: NodeStress {
+                        sigma: p,
+                        z_p,
+                        sigma_y,
+                        yielded: true,
+                    },
+                    loose: loose - pen,
+                    loose_sink: sink,
+                    pressed: pen,
+                };
+            }
+            // as strong as the soil below: the rest of the layer is part of it
+            return LooseStress {
+                stress: self.stress_with(z, z_pow_n, z_p, sigma_y, gk, v_n),
+                loose: 0.0,
+                loose_sink: 0.0,
+                pressed: 0.0,
+            };
+        }
+        // pressed through: the soil below, its surface `loose` lower, meets the rest
+        let zb = z - loose;
+        LooseStress {
+            stress: self.stress_with(zb, zb.max(0.0).powf(self.n), z_p, sigma_y, gk, v_n),
+            loose: 0.0,
+            loose_sink: 0.0,
+            pressed: loose,
+        }
     }
 
     /// [`PressureLaw::stress`] with z^n given.
@@ -331,5 +414,73 @@ impl PressureLaw {
                 yielded: false,
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const LAW: PressureLaw = PressureLaw {
+        n: 1.1,
+        k_e: 1e8,
+        damping: 0.0,
+    };
+    const GK: f64 = 8e5;
+
+    /// A rut node (compacted 30 mm, yielded at γ k z_p^n) under a 5 mm deposit: z from z_ref.
+    fn rut() -> (f64, f64, f64) {
+        let (z_p, loose) = (0.035, 0.005);
+        (z_p, GK * (z_p - loose).powf(LAW.n), loose)
+    }
+
+    #[test]
+    fn a_loose_layer_on_a_rut_is_pressed_under_its_own_bekker_law() {
+        let (z_p, sigma_y, loose) = rut();
+        // pressed 2 mm into the layer: γ k (0.002)^n, the surface follows (plastic), z_p kept
+        let s = LAW.stress_loose(z_p + 0.002, 0.0, z_p, sigma_y, loose, 0.0, GK, 0.0);
+        let p = GK * 0.002f64.powf(LAW.n);
+        assert!((s.stress.sigma - p).abs() < 1e-9 * p, "{s:?} against {p}");
+        assert_eq!(s.stress.z_p, z_p);
+        assert!((s.pressed - 0.002).abs() < 1e-15 && (s.loose - 0.003).abs() < 1e-15);
+        // the next step presses 1 mm more: the layer remembers its 2 mm
+        let z = z_p + 0.002 - s.pressed + 0.001;
+        let t = LAW.stress_loose(z, 0.0, z_p, sigma_y, s.loose, s.loose_sink, GK, 0.0);
+        let p3 = GK * 0.003f64.powf(LAW.n);
+        assert!(
+            (t.stress.sigma - p3).abs() < 1e-9 * p3,
+            "{t:?} against {p3}"
+        );
+        // against the same node with the deposit counted as compacted soil (the default law):
+        // the unloading stiffness takes it far higher
+        let stiff = LAW.stress_with(
+            z_p + 0.002,
+            (z_p + 0.002f64).powf(LAW.n),
+            z_p,
+            sigma_y,
+            GK,
+            0.0,
+        );
+        assert!(stiff.sigma > 20.0 * s.stress.sigma, "{stiff:?}");
+    }
+
+    #[test]
+    fn a_loose_layer_pressed_through_hands_the_rest_to_the_soil_below() {
+        let (z_p, sigma_y, loose) = rut();
+        // 7 mm: the 5 mm layer is pressed out, the soil below meets 2 mm at its own reference
+        let s = LAW.stress_loose(z_p + 0.007, 0.0, z_p, sigma_y, loose, 0.0, GK, 0.0);
+        let zb = z_p + 0.002;
+        let below = LAW.stress_with(zb, zb.powf(LAW.n), z_p, sigma_y, GK, 0.0);
+        assert_eq!(s.stress, below);
+        assert_eq!((s.loose, s.loose_sink, s.pressed), (0.0, 0.0, loose));
+    }
+
+    #[test]
+    fn a_loose_layer_as_strong_as_the_soil_below_joins_it() {
+        // on fresh soil (σ_y = 0) a deposit is part of one virgin column: the default law
+        let s = LAW.stress_loose(0.004, 0.004f64.powf(LAW.n), 0.0, 0.0, 0.005, 0.0, GK, 0.0);
+        let fresh = LAW.stress_with(0.004, 0.004f64.powf(LAW.n), 0.0, 0.0, GK, 0.0);
+        assert_eq!(s.stress, fresh);
+        assert_eq!((s.loose, s.pressed), (0.0, 0.0));
     }
 }

@@ -27,6 +27,13 @@
 //! [`EROSION_SWEEPS`] sweeps; the residual is reported. A base slope steeper than ψ does not
 //! avalanche: pristine soil holds no material above z0.
 //!
+//! **Loose deposits** (`scm.loose_deposits`, off by default): a deposit or eroded soil is
+//! kept as a node's loose top layer (`Node::loose`), pressed under its own Bekker law and out
+//! of z_ref (`PressureLaw::stress_loose`; the pressed volume is displaced again, counted as
+//! `pressed`), and only loose soil erodes; deposits and erosion keep out of the room under
+//! an object (what does not fit is compacted, `roofed`). Off, deposits join the column and
+//! erosion moves anything above z0.
+//!
 //! Reads: the committed and proposed window of an object, the node velocities. Writes: z_ref
 //! deposits and transfers (through the grid), counters.
 
@@ -50,8 +57,15 @@ pub struct FlowCounters {
     pub deposited: f64,
     pub excavated: f64,
     pub eroded: f64,
+    /// Loose soil pressed out of nodes' top layers (m³): z_ref fell by it, and it is part of
+    /// `displaced`. So the volume above z0 is `deposited − pressed` (excavation takes as
+    /// much as it drops).
+    pub pressed: f64,
     /// Displaced volume compacted because no border node lay ahead of the flow.
     pub unplaced: f64,
+    /// Displaced volume compacted because the border nodes it went to lay under the object,
+    /// with no room between their surface and its underside.
+    pub roofed: f64,
     /// Largest |displaced − compacted − deposited| of a step (m³): the bookkeeping residual.
     pub residual: f64,
     /// Largest slope excess left after erosion (rise/run beyond tan ψ).
@@ -85,6 +99,8 @@ pub struct Border {
     w: Vec<f64>,
     /// Deposit height at each border node (m), summed over the step's sources in order.
     dep: Vec<f64>,
+    /// The excavated part of it (m), kept apart: it is placed whole.
+    exc: Vec<f64>,
 }
 
 impl Border {
@@ -193,9 +209,17 @@ fn spread_kernel(
 
 /// Displacement, deposition and excavation of one object's window. `nodes` is the
 /// committed soil, `next` the proposed (its z_p already advanced; excavation lowers its
-/// z_ref here), `contact` the contact flags, `flow` the node velocities. Deposit heights
+/// z_ref here), `contact` the contact flags, `roof` the height of the object's underside
+/// over each node (+∞ where it is not above; `None`: deposits are not held to it), `flow`
+/// the node velocities. Deposit heights
 /// (m, along the base normal) go to `dep`; `border` is scratch. With `flow_on` false the
 /// plastic volume is all compaction (only excavation moves soil).
+///
+/// **Room under the object.** A border node under the object takes at most the room
+/// between its surface and the object's underside: displaced soil cannot rise into the
+/// object (a slipping wheel's grousers would otherwise fill the gaps between them and the
+/// room under the rising rear rim with soil that the next grouser meets at once). What does
+/// not fit is compacted, counted as `roofed`.
 #[allow(clippy::too_many_arguments)]
 pub fn displace(
     win: &Window,
@@ -204,6 +228,7 @@ pub fn displace(
     flow_on: bool,
     excavation: Option<f64>,
     contact: &[bool],
+    roof: Option<&[f64]>,
     nodes: &[Node],
     next: &mut [Node],
     flow: &[NodeFlow],
@@ -235,12 +260,18 @@ pub fn displace(
     border.w.resize(border.node.len(), 0.0);
     border.dep.clear();
     border.dep.resize(border.node.len(), 0.0);
+    border.exc.clear();
+    border.exc.resize(border.node.len(), 0.0);
     let (mut displaced, mut compacted, mut deposited) = (0.0, 0.0, 0.0);
     for k in 0..win.len() {
         if !contact[k] {
             continue;
         }
-        let dzp = next[k].z_p - nodes[k].z_p;
+        // the plastic increment, and loose soil pressed out of the node's top layer (the
+        // contact stage lowered z_ref by it; excavation comes below)
+        let pressed = nodes[k].z_ref - next[k].z_ref;
+        c.pressed += pressed * h * h;
+        let dzp = (next[k].z_p - nodes[k].z_p) + pressed;
         let v = flow[k].v;
         let v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
         if dzp > 0.0 {
@@ -271,22 +302,42 @@ pub fn displace(
             if layer > 0.0 && vh2 > 0.0 {
                 let vhn = vh2.sqrt();
                 let vol = layer * h * h;
+                std::mem::swap(&mut border.dep, &mut border.exc);
                 let placed = spread(win, h, border, k, [v[0] / vhn, v[1] / vhn], vol);
+                std::mem::swap(&mut border.dep, &mut border.exc);
                 if placed > 0.0 {
                     next[k].z_ref -= layer;
+                    take_loose(&mut next[k], layer);
                     c.excavated += placed;
                 }
             }
         }
     }
-    // into the window: each border node's deposit was summed in source order, as before
-    for (&b, &d) in border.node.iter().zip(&border.dep) {
-        dep[b] += d;
+    // into the window, each border node's deposit up to the room under the object
+    let mut roofed = 0.0;
+    for ((&b, &d), &e) in border.node.iter().zip(&border.dep).zip(&border.exc) {
+        let room = roof.map_or(f64::INFINITY, |r| (r[b] - next[b].surface() - e).max(0.0));
+        let fits = d.min(room);
+        roofed += (d - fits) * h * h;
+        dep[b] += fits + e;
     }
+    deposited -= roofed;
+    compacted += roofed;
+    c.roofed += roofed;
     c.displaced += displaced;
     c.compacted += compacted;
     c.deposited += deposited;
     c.residual = c.residual.max((displaced - compacted - deposited).abs());
+}
+
+/// Take a layer `t` off the top of a node's column: its loose soil goes first.
+fn take_loose(n: &mut Node, t: f64) {
+    if t >= n.loose {
+        n.loose = 0.0;
+        n.loose_sink = 0.0;
+    } else {
+        n.loose -= t;
+    }
 }
 
 /// Scratch of [`erode`]: the rectangle's nodes and a flag byte per node.
@@ -298,6 +349,8 @@ pub struct ErosionScratch {
     /// The surface height against gravity of each node, kept equal to its formula from the
     /// node (recomputed at every transfer).
     heights: Vec<f64>,
+    /// The object's underside over each node (along the base normal; +∞ where none).
+    roofs: Vec<f64>,
 }
 
 /// Flag: an object holds the node this step (it takes part in no pair).
@@ -305,9 +358,14 @@ const HELD: u8 = 1;
 /// Flag: the node holds material above z0 (z_ref > z0).
 const MATERIAL: u8 = 2;
 
-/// Erosion over a rectangle of nodes (read from and written back to the grid). `fixed`
-/// marks nodes held by an object this step. `up_b` is the world up direction in the base
-/// frame (slopes are measured against gravity).
+/// Erosion over a rectangle of nodes (read from and written back to the grid). Nodes held
+/// by an object this step (stamped `step`) take part in no pair. `up_b` is the world up
+/// direction in the base frame (slopes are measured against gravity). `roof` is the object's
+/// window and the height of its underside over each of its nodes (+∞ where it is not
+/// above; `None`: no object): soil slides into the room under the object only up to its
+/// underside (a pair whose lower node is full is settled). With `loose_only`
+/// (`scm.loose_deposits`) only loose soil slides, and it stays loose where it lands; else
+/// anything above z0 does.
 #[allow(clippy::too_many_arguments)]
 pub fn erode(
     grid: &mut SoilGrid,
@@ -316,6 +374,8 @@ pub fn erode(
     tan_psi: f64,
     up_b: [f64; 3],
     step: u32,
+    roof: Option<(&Window, &[f64])>,
+    loose_only: bool,
     scratch: &mut ErosionScratch,
     c: &mut FlowCounters,
 ) {
@@ -323,9 +383,22 @@ pub fn erode(
         nodes: scratch,
         flags,
         heights,
+        roofs,
     } = scratch;
     grid.read_window(win.i0, win.j0, win.ni, win.nj, scratch);
-    let has_material = |n: &Node| if n.z_ref > n.z0 { MATERIAL } else { 0 };
+    roofs.clear();
+    for lj in 0..win.nj {
+        for li in 0..win.ni {
+            let (i, j) = (win.i0 + li as i64, win.j0 + lj as i64);
+            roofs.push(match roof {
+                Some((w, z)) if w.contains(i, j) => z[w.index(i, j)],
+                _ => f64::INFINITY,
+            });
+        }
+    }
+    // what may slide: loose soil (`scm.loose_deposits`), else anything above z0
+    let movable = |n: &Node| if loose_only { n.loose } else { n.z_ref - n.z0 };
+    let has_material = |n: &Node| if movable(n) > 0.0 { MATERIAL } else { 0 };
     flags.clear();
     flags.extend(
         scratch
@@ -389,7 +462,7 @@ pub fn erode(
                     if excess <= 0.0 {
                         continue;
                     }
-                    let material = scratch[up].z_ref - scratch[up].z0;
+                    let material = movable(&scratch[up]);
                     if material <= 0.0 {
                         continue;
                     }
@@ -397,12 +470,20 @@ pub fn erode(
                     // above z0 (a pair whose upper node gives all it holds is settled: it
                     // counts no residual)
                     let level = 0.5 * excess / up_b[2].max(1e-6);
-                    if level < material {
+                    let room = (roofs[lo] - scratch[lo].surface()).max(0.0);
+                    if level < material && level < room {
                         residual = residual.max(excess / run);
                     }
-                    let t = level.min(material);
+                    let t = level.min(material).min(room);
+                    if t <= 0.0 {
+                        continue;
+                    }
                     scratch[up].z_ref -= t;
                     scratch[lo].z_ref += t;
+                    if loose_only {
+                        take_loose(&mut scratch[up], t);
+                        scratch[lo].loose += t;
+                    }
                     flags[up] = (flags[up] & HELD) | has_material(&scratch[up]);
                     flags[lo] = (flags[lo] & HELD) | has_material(&scratch[lo]);
                     let ((ui, uj), (wi, wj)) = if up == k {
