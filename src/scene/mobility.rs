@@ -64,8 +64,8 @@ const TIP_RATE_FACTOR: f64 = 2.0;
 /// The tilt runs `FAST_TILT_FACTOR` times faster than `rig.tilt_rate` while the static
 /// stability margin (rad) is above `FAST_TILT_MARGIN`: 10°, well above the shortfall of the
 /// shipped rovers' tip angles below their rigid support polygons' on the shipped ground
-/// (3° or less: the ground's elastic give, and exomars' rear bogie, which takes no roll
-/// moment).
+/// (3° or less: the ground's elastic give, exomars' rear bogie, which takes no roll moment,
+/// and mer's differential, which keeps an uphill wheel loaded up to the tip).
 const FAST_TILT_FACTOR: f64 = 5.0;
 const FAST_TILT_MARGIN: f64 = 10.0 * std::f64::consts::PI / 180.0;
 const TIP_RATE_FILTER: f64 = 0.05;

@@ -477,19 +477,246 @@ fn static_tip_angle(model: &Model) -> (f64, f64, f64) {
     ((d / h).atan(), d, h)
 }
 
+/// What holds the standing rover at its static tip-over angle (from [`articulated_tip_angle`]).
+struct TipStatics {
+    /// The static tip-over angle (rad).
+    theta: f64,
+    /// Per wheel: (link, downhill side, load at the edge nearer the chassis, at the far edge)
+    /// in N, at θ.
+    loads: Vec<(String, bool, f64, f64)>,
+}
+
+/// The static tip-over angle of the articulated rover, from its statics rather than from its
+/// centre of mass alone: the largest tilt θ at which the standing zero configuration can be
+/// held at rest by ground forces on the wheels' contact lines. Each line is given by its two
+/// ends (hub − r_ref ẑ ± b/2 along the axle), which span every load distribution across the
+/// width; each end takes a normal force ≥ 0 and a friction force inside a 16-sided polygon
+/// inscribed in the cone |f_t| ≤ μ f_n (with a corner on the heading, so that a purely
+/// longitudinal force reaches μ f_n). Drive and steering joints are held (the rig parks the
+/// wheels and holds the steering); every other coordinate (floating base, rockers through the
+/// differential, bogies) must be in equilibrium:
+///
+///   Σ J_iᵀ f_i = h(θ) = cos θ h_z + sin θ h_y   (h: the gravity forces of the model)
+///
+/// which is linear in (f / cos θ, tan θ), so the largest tan θ is a linear programme. For a
+/// rigid chassis it is the closed form atan(d/h) of [`static_tip_angle`] (the loads end up on
+/// the downhill wheels' outer edges); a mechanism that needs a ground reaction on the uphill
+/// side to stay in equilibrium tips earlier, by the moment of that reaction about the downhill
+/// edges. Joint stops are not engaged in the zero configuration and play no part.
+fn articulated_tip_angle(model: &Model, mu: f64) -> TipStatics {
+    use nalgebra::{DMatrix, DVector, Vector3};
+    use regolith::dynamics::rows::point_jacobian_row;
+    use regolith::dynamics::{State, Workspace, kinematics};
+
+    const FACETS: usize = 16;
+    assert!(
+        model.springs.is_empty(),
+        "{}: joint springs are not in the tip statics",
+        model.name
+    );
+    let mut state = State::new(model);
+    state.root_pose = model.standing_root_pose();
+    let mut ws = Workspace::new(model);
+    kinematics::forward(model, &state, &mut ws.kin);
+    // gravity forces along the plane normal and down the slope (+y: the left side downhill),
+    // in units of the weight
+    let weight = model.mass * G;
+    let mut gravity = |g: Vector3<f64>| {
+        ws.assemble(model, &g).expect("mass matrix");
+        ws.h.clone() / weight
+    };
+    let h_z = gravity(Vector3::new(0.0, 0.0, -G));
+    let h_y = gravity(Vector3::new(0.0, G, 0.0));
+    let held: Vec<usize> = model.drives.iter().map(|d| model.v_index(d.dof)).collect();
+    let rows: Vec<usize> = (0..model.nv()).filter(|r| !held.contains(r)).collect();
+
+    // contact points: both ends of every wheel's contact line, Jacobian columns along x, y, z
+    let mut points = Vec::new();
+    for w in &model.wheels {
+        let pose = ws.kin.pose_wb[w.body] * w.pose_bw;
+        let c = pose * Point3::origin() - Vector3::z() * w.params.r_ref;
+        let axle = pose.rotation * Vector3::y();
+        let axle = Vector3::new(axle.x, axle.y, 0.0).normalize() * (0.5 * w.params.width);
+        for e in [c + axle, c - axle] {
+            let jac: Vec<DVector<f64>> = [Vector3::x(), Vector3::y(), Vector3::z()]
+                .iter()
+                .map(|dir| {
+                    let mut col = DVector::zeros(model.nv());
+                    point_jacobian_row(model, &ws.kin, w.body, &e, dir, |k, v| col[k] += v);
+                    col
+                })
+                .collect();
+            points.push((e, jac));
+        }
+    }
+
+    // variables: tan θ, then per point f_n, f_x⁺, f_x⁻, f_y⁺, f_y⁻, then the facets' slacks
+    let np = points.len();
+    let nvar = 1 + 5 * np + FACETS * np;
+    let nrow = rows.len() + FACETS * np;
+    let mut a = DMatrix::zeros(nrow, nvar);
+    let mut b = DVector::zeros(nrow);
+    for (k, &r) in rows.iter().enumerate() {
+        a[(k, 0)] = -h_y[r];
+        b[k] = h_z[r];
+        for (i, (_, jac)) in points.iter().enumerate() {
+            let c = 1 + 5 * i;
+            a[(k, c)] = jac[2][r];
+            a[(k, c + 1)] = jac[0][r];
+            a[(k, c + 2)] = -jac[0][r];
+            a[(k, c + 3)] = jac[1][r];
+            a[(k, c + 4)] = -jac[1][r];
+        }
+    }
+    let reach = mu * (std::f64::consts::PI / FACETS as f64).cos();
+    for i in 0..np {
+        let c = 1 + 5 * i;
+        for k in 0..FACETS {
+            let row = rows.len() + FACETS * i + k;
+            let alpha = (2 * k + 1) as f64 * std::f64::consts::PI / FACETS as f64;
+            a[(row, c)] = -reach;
+            a[(row, c + 1)] = alpha.cos();
+            a[(row, c + 2)] = -alpha.cos();
+            a[(row, c + 3)] = alpha.sin();
+            a[(row, c + 4)] = -alpha.sin();
+            a[(row, 1 + 5 * np + FACETS * i + k)] = 1.0;
+        }
+    }
+    let mut objective = DVector::zeros(nvar);
+    objective[0] = 1.0;
+    let x = simplex_max(&a, &b, &objective)
+        .unwrap_or_else(|| panic!("{}: no static equilibrium on a level plane", model.name));
+    let theta = x[0].atan();
+    let loads = model
+        .wheels
+        .iter()
+        .enumerate()
+        .map(|(k, w)| {
+            let n = |i: usize| x[1 + 5 * i] * weight * theta.cos();
+            let (p0, p1) = (points[2 * k].0, points[2 * k + 1].0);
+            let (near, far) = if p0.y.abs() < p1.y.abs() {
+                (n(2 * k), n(2 * k + 1))
+            } else {
+                (n(2 * k + 1), n(2 * k))
+            };
+            (w.name.clone(), p0.y + p1.y > 0.0, near, far)
+        })
+        .collect();
+    TipStatics { theta, loads }
+}
+
+/// max cᵀx subject to A x = b, x ≥ 0: a dense two-phase tableau simplex (Dantzig's rule; the
+/// right-hand sides perturbed by 1e-11 so that the many degenerate facet rows cannot make it
+/// cycle; a few hundred columns here). None when infeasible or unbounded.
+fn simplex_max(
+    a: &nalgebra::DMatrix<f64>,
+    b: &nalgebra::DVector<f64>,
+    c: &nalgebra::DVector<f64>,
+) -> Option<nalgebra::DVector<f64>> {
+    use nalgebra::DMatrix;
+    const EPS: f64 = 1e-9;
+    const MAX_PIVOTS: usize = 100_000;
+
+    // the tableau's last row holds the reduced costs and −(objective)
+    fn pivot(t: &mut DMatrix<f64>, basis: &mut [usize], r: usize, c: usize) {
+        let p = t[(r, c)];
+        for j in 0..t.ncols() {
+            t[(r, j)] /= p;
+        }
+        for i in 0..t.nrows() {
+            let f = t[(i, c)];
+            if i != r && f != 0.0 {
+                for j in 0..t.ncols() {
+                    t[(i, j)] -= f * t[(r, j)];
+                }
+            }
+        }
+        basis[r] = c;
+    }
+
+    // maximise `cost` over the columns below `allowed`; None when unbounded
+    fn optimise(
+        t: &mut DMatrix<f64>,
+        basis: &mut [usize],
+        cost: &[f64],
+        allowed: usize,
+    ) -> Option<()> {
+        let (m, rhs) = (t.nrows() - 1, t.ncols() - 1);
+        for j in 0..=rhs {
+            let cj = if j < rhs { cost[j] } else { 0.0 };
+            t[(m, j)] = cj - (0..m).map(|i| cost[basis[i]] * t[(i, j)]).sum::<f64>();
+        }
+        for _ in 0..MAX_PIVOTS {
+            // the column of the largest reduced cost enters ...
+            let (j, r) = (0..allowed)
+                .map(|j| (j, t[(m, j)]))
+                .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
+            if r <= EPS {
+                return Some(());
+            }
+            // ... and the row of the least ratio leaves
+            let i = (0..m)
+                .filter(|&i| t[(i, j)] > EPS)
+                .min_by(|&i, &k| (t[(i, rhs)] / t[(i, j)]).total_cmp(&(t[(k, rhs)] / t[(k, j)])))?;
+            pivot(t, basis, i, j);
+        }
+        panic!("simplex: no optimum after {MAX_PIVOTS} pivots");
+    }
+
+    let (m, n) = a.shape();
+    // tableau [A | I | b] with b ≥ 0 (perturbed); the artificials are the first basis
+    let mut t = DMatrix::zeros(m + 1, n + m + 1);
+    for i in 0..m {
+        let s = if b[i] < 0.0 { -1.0 } else { 1.0 };
+        for j in 0..n {
+            t[(i, j)] = s * a[(i, j)];
+        }
+        t[(i, n + i)] = 1.0;
+        t[(i, n + m)] = s * b[i] + 1e-11 * (1.0 + (0.618_034 * i as f64).fract());
+    }
+    let mut basis: Vec<usize> = (n..n + m).collect();
+    let phase1: Vec<f64> = (0..n + m).map(|j| if j < n { 0.0 } else { -1.0 }).collect();
+    optimise(&mut t, &mut basis, &phase1, n + m)?;
+    let left: f64 = (0..m)
+        .filter(|&i| basis[i] >= n)
+        .map(|i| t[(i, n + m)])
+        .sum();
+    if left > 1e-8 * (1.0 + b.amax()) {
+        return None;
+    }
+    // artificials left in the basis at zero: out, where their row has another column
+    for i in 0..m {
+        if basis[i] >= n
+            && let Some(j) = (0..n).find(|&j| t[(i, j)].abs() > EPS)
+        {
+            pivot(&mut t, &mut basis, i, j);
+        }
+    }
+    let phase2: Vec<f64> = (0..n + m).map(|j| if j < n { c[j] } else { 0.0 }).collect();
+    optimise(&mut t, &mut basis, &phase2, n)?;
+    let mut x = nalgebra::DVector::zeros(n);
+    for (i, &j) in basis.iter().enumerate() {
+        if j < n {
+            x[j] = t[(i, n + m)];
+        }
+    }
+    Some(x)
+}
+
 /// The tilt run of the tip-over tests: μ = 1.5 > tan θ, so the rover tips before it slides.
 /// The rover settles parked (2 s) on a cross slope 6° below θ, then the ground tilts at
 /// 1°/s, quasi-statically; the measured tip angle is the tilt at which the chassis began to
-/// fall (turning faster than twice the tilt rate, on until it had turned 10°). The closed
-/// form is for rigid contact, which a penalty ground approaches as it stiffens: once the
-/// uphill wheels have lifted off (the load first moves across the track, near the angle of
-/// the wheels' centre lines), the rover stands on its downhill wheels and must roll onto
-/// their outer edges, by an elastic give that costs degrees on the shipped ground (K/s 2e8,
-/// grouser tips: lunar-4w tips about 4° early there; with smooth wheels 1.0° early at K/s 2e9
-/// and 0.5° at 8e9). So: smooth rigid wheels (no grousers, no flexible rim: the contact is the rim's
-/// line across the whole width) on a ground 40 times stiffer (K/s 8e9, its damping scaled by
-/// √16, dt 7.5e-5 s for the stiffer penalty).
-fn tilt_run(name: &str) -> (Outcome, f64, f64, f64) {
+/// fall (turning faster than twice the tilt rate, on until it had turned 10°). The static
+/// angle is for rigid contact, which a penalty ground approaches as it stiffens: near the
+/// limit the rover stands on its downhill wheels and must roll onto their outer edges, by an
+/// elastic give that costs degrees on the shipped ground (K/s 2e8, grouser tips: lunar-4w
+/// tips about 4° early there; with smooth wheels 1.0° early at K/s 2e9 and 0.5° at 8e9). So:
+/// smooth rigid wheels (no grousers, no flexible rim: the contact is the rim's line across
+/// the whole width) on a ground 40 times stiffer (K/s 8e9, its damping scaled by √40, dt
+/// 7.5e-5 s for the stiffer penalty). Returns the run, the static angle of the articulated
+/// rover ([`articulated_tip_angle`], printed with its uphill loads) and the closed form
+/// atan(d/h) with d and h.
+fn tilt_run(name: &str) -> (Outcome, TipStatics, (f64, f64, f64)) {
     let d = rigid(design(name))
         .with_key("wheel.grousers.count", toml::Value::Integer(0))
         .unwrap();
@@ -505,25 +732,44 @@ fn tilt_run(name: &str) -> (Outcome, f64, f64, f64) {
             ("rig.settle", f(2.0)),
         ],
     );
+    let statics = articulated_tip_angle(&model, sc.terrain.hard.friction);
+    let uphill: Vec<String> = statics
+        .loads
+        .iter()
+        .filter(|l| !l.1 && l.2 + l.3 > 1e-6)
+        .map(|(w, _, near, far)| format!("{w} {near:.2} N inner, {far:.2} N outer"))
+        .collect();
+    let downhill_inner: f64 = statics.loads.iter().filter(|l| l.1).map(|l| l.2).sum();
     let out = run(&model, &sc);
     let finding = out.finding.clone().expect("the rover tipped");
     eprintln!(
-        "{name}: d = {d:.4} m, h = {h:.4} m → static tip angle {:.3}°; {} at {:.2} s: {} ({:.1} s \
-         wall)",
+        "{name}: d = {d:.4} m, h = {h:.4} m → atan(d/h) = {:.3}°; statics of the articulated \
+         rover: static tip angle {:.3}° (uphill loads then: [{}]; downhill inner edges {:.2} N); \
+         {} at {:.2} s: {} ({:.1} s wall)",
         theta.to_degrees(),
+        statics.theta.to_degrees(),
+        uphill.join(", "),
+        downhill_inner,
         finding.kind,
         finding.time,
         finding.cause,
         out.wall_s
     );
     assert_eq!(finding.kind, "tipped", "{name}: {finding:?}");
-    (out, theta, d, h)
+    (out, statics, (theta, d, h))
 }
 
-/// lunar-4w: four wheels on a rigid chassis, the case the closed form describes exactly.
+/// lunar-4w: four wheels on a rigid chassis, the case the closed form describes exactly (and
+/// the statics of the articulated rover reproduce it).
 #[test]
 fn lunar_4w_tips_over_across_a_tilting_hard_slope_within_one_degree_of_its_static_angle() {
-    let (out, theta, _, _) = tilt_run("lunar-4w");
+    let (out, statics, (theta, _, _)) = tilt_run("lunar-4w");
+    assert_abs(
+        "lunar-4w static tip angle (deg): statics of the rover vs atan(d/h)",
+        statics.theta.to_degrees(),
+        theta.to_degrees(),
+        1e-6,
+    );
     assert_abs(
         "lunar-4w cross-slope tip-over angle (deg) vs atan(d/h)",
         metric(&out, "tip_angle_deg"),
@@ -532,37 +778,35 @@ fn lunar_4w_tips_over_across_a_tilting_hard_slope_within_one_degree_of_its_stati
     );
 }
 
-/// mer: a rocker-bogie with a differential. The differential hands the downhill side's pitch
-/// moment to the nearly unloaded uphill side, whose middle wheel lifts first; once the uphill
-/// side is off, the rover stands on its three downhill wheels. It tips later than the angle of
-/// those wheels' centre lines (atan((d − b/2)/h)) and no later than the closed form's
-/// atan(d/h) + 1°. It does not reach the 1° band below the closed form: it tips 1.5° early on
-/// this ground (1.9° at K/s 2e9, 3° on the shipped ground with grousers), converging more
-/// slowly with the ground's stiffness than lunar-4w, so part of the shortfall is the
-/// suspension's own give; the band is printed, not asserted.
+/// mer: a rocker-bogie whose chassis hangs on the rocker axis through a differential, its
+/// centre of mass 0.15 m above and 0.05 m ahead of that axis. The chassis's pitch moment about
+/// the axis goes to the ground through both rockers alike, so the uphill rocker keeps its
+/// front wheel pressed down (and the rear-heavy uphill bogie its rear wheel) however steep the
+/// slope: the uphill side never lifts off before the tip. That reaction pushes the rover over
+/// about the downhill wheels' outer edges, so the static angle is not the rigid body's
+/// atan(d/h) (43.34°) but that of [`articulated_tip_angle`]: 42.28°, the uphill front wheel
+/// carrying 23.7 N and the rear 3.6 N at their inner edges. The run agrees: when the fall
+/// begins (41.84°) they carry 22.9 N and 2.7 N, sliding along their headings with their
+/// friction at μ, the chassis stands as settled (atan(d/h) of the actual state 43.31° at the
+/// start of the tilt), and the downhill loads' centre is 11 mm inboard of the outer edges, the
+/// ground's elastic give. That give is what is left: 0.84°, 0.44°, 0.12° below the static
+/// angle at K/s 2e9, 8e9, 3.2e10 (1.90°, 1.49°, 1.18° below atan(d/h)); tilting at 0.25°/s
+/// instead of 1°/s moves mer 0.42° earlier and lunar-4w 0.39°, the same for both.
 #[test]
-fn mer_tips_over_across_a_tilting_hard_slope_between_its_wheel_centre_lines_and_outer_edges() {
-    let (out, theta, d, h) = tilt_run("mer");
-    let b = Model::compile(&design("mer")).unwrap().wheels[0]
-        .params
-        .width;
-    let centre = ((d - 0.5 * b) / h).atan().to_degrees();
+fn mer_tips_over_across_a_tilting_hard_slope_within_one_degree_of_its_static_angle() {
+    let (out, statics, (closed, _, _)) = tilt_run("mer");
     let tip = metric(&out, "tip_angle_deg");
-    let closed = theta.to_degrees();
     eprintln!(
-        "mer cross-slope tip-over angle: measured {tip:.3}°, reference atan(d/h) = {closed:.3}° \
-         (tolerance ±1°: {}), wheel centre lines {centre:.3}°",
-        if (tip - closed).abs() <= 1.0 {
-            "within"
-        } else {
-            "NOT within"
-        }
+        "mer cross-slope tip-over angle: measured {tip:.3}°, static angle of the articulated \
+         rover {:.3}°, rigid closed form atan(d/h) {:.3}°",
+        statics.theta.to_degrees(),
+        closed.to_degrees()
     );
-    assert!(
-        tip > centre && tip < closed + 1.0,
-        "mer tip-over angle: measured {tip:.3}°, reference between the centre-line angle \
-         {centre:.3}° and atan(d/h) + 1° = {:.3}°",
-        closed + 1.0
+    assert_abs(
+        "mer cross-slope tip-over angle (deg) vs the statics of the articulated rover",
+        tip,
+        statics.theta.to_degrees(),
+        1.0,
     );
 }
 
