@@ -184,9 +184,16 @@ impl FlexRim {
     /// The segment equilibrium k δ + c (δ − δ_prev)/dt = F(δ) on [0, δ_max], F decreasing in
     /// δ (the contact unloads as the rim gives): Illinois regula falsi on a bracket, so the
     /// answer is bounded and unique — no step-to-step flip-flop. Returns (δ, bottomed out).
-    pub fn solve_segment(&self, prev: f64, dt: f64, force: impl Fn(f64) -> f64) -> (f64, bool) {
+    /// `force` may keep per-node scratch between its calls (hence `FnMut`); it must return
+    /// the same value for the same δ.
+    pub fn solve_segment(
+        &self,
+        prev: f64,
+        dt: f64,
+        mut force: impl FnMut(f64) -> f64,
+    ) -> (f64, bool) {
         let c = if dt > 0.0 { self.c_segment / dt } else { 0.0 };
-        let f = |d: f64| self.k_segment * d + c * (d - prev) - force(d);
+        let mut f = |d: f64| self.k_segment * d + c * (d - prev) - force(d);
         // bracket near the last deflection first (it changes little per step), the whole
         // range [0, δ_max] when that does not bracket the root
         let (mut a, mut b) = (0.0, self.max_deflection);

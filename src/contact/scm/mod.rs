@@ -131,8 +131,9 @@ struct ObjScratch {
     flex_delta: Vec<f64>,
     flex_nodes: Vec<(u16, u32, f64, f64)>,
     flex_sorted: Vec<(u16, u32, f64, f64)>,
-    /// The nodes of one segment that can carry pressure: (cos, v_n, z_ref − z, z_p, sigma_y).
-    flex_live: Vec<[f64; 5]>,
+    /// The nodes of one segment that can carry pressure: (cos, v_n, z_ref − z, z_p, sigma_y),
+    /// and the last exact Bekker power at the node (z₀, z₀^n, n z₀^(n−1); z₀ = 0: none yet).
+    flex_live: Vec<[f64; 8]>,
     flex_start: Vec<u32>,
     flex_touched: Vec<bool>,
     /// Per patch: Bekker stiffness k_c/b_eff + k_phi, and a sum (scratch).
@@ -427,20 +428,43 @@ fn flex_soil(
             let node = &o.nodes[q as usize];
             let top = node.z_ref - o.z[q as usize];
             if top > node.z_p - 1e-12 {
-                o.flex_live.push([cos, v_n, top, node.z_p, node.sigma_y]);
+                o.flex_live
+                    .push([cos, v_n, top, node.z_p, node.sigma_y, 0.0, 0.0, 0.0]);
             }
         }
-        let live = &o.flex_live;
+        let live = &mut o.flex_live;
         let force = |d: f64| {
             let mut f = 0.0;
-            for &[cos, v_n, top, z_p, sigma_y] in live {
+            for e in live.iter_mut() {
+                let [cos, v_n, top, z_p, sigma_y, z0, p0, s0] = *e;
                 let zi = top - d / cos;
                 if zi <= z_p {
                     continue;
                 }
-                let zn = if n_exp == 1.0 { zi } else { zi.powf(n_exp) };
-                let st = law.stress_with(zi, zn, z_p, sigma_y, k_bekker, v_n);
-                f += st.sigma * h * h / cos;
+                let sigma = if n_exp == 1.0 {
+                    law.stress_with(zi, zi, z_p, sigma_y, k_bekker, v_n).sigma
+                } else {
+                    // most nodes here are elastic, and an elastic node's stress needs no z^n:
+                    // for n > 1, z^n lies above its tangent at the node's last exact power
+                    // (z₀, p₀ = z₀^n, slope s₀), so γk times the tangent (less a 1e-9 slack
+                    // for the rounding of powf and of the tangent) bounds p_B from below; where
+                    // the elastic stress stays under it, σ is what the law gives, bit for bit
+                    let p_lower = if n_exp > 1.0 && z0 > 0.0 {
+                        let rise = s0 * (zi - z0);
+                        k_bekker * (p0 + rise - 1e-9 * (p0 + rise.abs()))
+                    } else {
+                        0.0
+                    };
+                    match law.elastic_below(zi, z_p, v_n, p_lower) {
+                        Some(sigma) => sigma,
+                        None => {
+                            let zn = zi.powf(n_exp);
+                            e[5..8].copy_from_slice(&[zi, zn, n_exp * zn / zi]);
+                            law.stress_with(zi, zn, z_p, sigma_y, k_bekker, v_n).sigma
+                        }
+                    }
+                };
+                f += sigma * h * h / cos;
             }
             f
         };

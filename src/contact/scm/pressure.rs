@@ -287,6 +287,21 @@ impl PressureLaw {
         self.stress_with(z, z.max(0.0).powf(self.n), z_p, sigma_y, gk, v_n)
     }
 
+    /// The stress of a node known to be elastic, without z^n: `Some(σ_e + d_s max(0, −v_n))`
+    /// when that lies below `p_lower`, a lower bound of the Bekker yield p_B — then
+    /// [`PressureLaw::stress_with`] returns exactly this σ (elastic branch, the `min` with p_B
+    /// inactive). `None` when the bound does not decide (or the law is purely plastic).
+    /// Requires z > z_p.
+    #[inline]
+    pub fn elastic_below(&self, z: f64, z_p: f64, v_n: f64, p_lower: f64) -> Option<f64> {
+        if !self.k_e.is_finite() {
+            return None;
+        }
+        let sigma_e = self.k_e * (z - z_p);
+        let sigma = sigma_e + self.damping * (-v_n).max(0.0);
+        (sigma_e < p_lower && sigma < p_lower).then_some(sigma)
+    }
+
     /// [`PressureLaw::stress`] with z^n given.
     pub fn stress_with(
         &self,
