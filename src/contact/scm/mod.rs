@@ -188,7 +188,7 @@ pub struct ScmContact {
     /// Highest committed z_ref (m).
     max_ref: f64,
     gamma: GammaScratch,
-    stack: Vec<usize>,
+    labels: patch::LabelScratch,
     pub state: Vec<ObjectSoilState>,
     /// Soil-flow bookkeeping.
     pub flow: FlowCounters,
@@ -219,7 +219,7 @@ impl ScmContact {
             base_max,
             max_ref: f64::NEG_INFINITY,
             gamma: GammaScratch::default(),
-            stack: Vec::new(),
+            labels: Default::default(),
             state: vec![ObjectSoilState::default(); objects],
             flow: FlowCounters::default(),
             dt: 0.0,
@@ -546,7 +546,7 @@ impl ContactModel for ScmContact {
             objs,
             counters,
             gamma,
-            stack,
+            labels,
             state,
             step,
             grid,
@@ -574,17 +574,17 @@ impl ContactModel for ScmContact {
             let n = o.win.len();
             o.contact.clear();
             o.contact.resize(n, false);
-            o.phi.clear();
-            o.phi.resize(n, 0.0);
             o.label.clear();
             o.label.resize(n, u32::MAX);
             o.gamma.clear();
             o.gamma.resize(n, 1.0);
-            o.zn.clear();
-            o.zn.resize(n, 0.0);
             o.next.clear();
             o.next.extend_from_slice(&o.nodes);
-            o.flow.clear();
+            // sized, not cleared: φ is written wherever the object is seen and read only
+            // there (contour), z^n and the flow inputs at every contact node and read only
+            // at contact nodes (forces, soil flow)
+            o.phi.resize(n, 0.0);
+            o.zn.resize(n, 0.0);
             o.flow.resize(n, NodeFlow::default());
             // slip-sinkage, empirical: n = n₀ + n₁ s (Ding et al. 2011) with the wheel's slip
             let pose_wo = kin.pose_wb[obj.body] * obj.pose_bo;
@@ -673,7 +673,7 @@ impl ContactModel for ScmContact {
             if !any {
                 continue;
             }
-            let np = patch::label(&o.win, &o.contact, &mut o.label, stack);
+            let np = patch::label(&o.win, &o.contact, &mut o.label, labels);
             o.patches.clear();
             o.patches.resize(np, Patch::default());
             let (mut xmin, mut xmax, mut ymin, mut ymax) = (i64::MAX, i64::MIN, i64::MAX, i64::MIN);
@@ -691,8 +691,15 @@ impl ContactModel for ScmContact {
                     ymax = ymax.max(j);
                 }
             }
+            let bbox = Window {
+                i0: xmin,
+                j0: ymin,
+                ni: (xmax - xmin + 1) as usize,
+                nj: (ymax - ymin + 1) as usize,
+            };
             patch::contour_lengths(
                 &o.win,
+                &bbox,
                 h,
                 &o.contact,
                 &o.phi,

@@ -36,63 +36,97 @@ pub struct Patch {
     pub extent: [f64; 2],
 }
 
+/// Scratch of [`label`]: the runs of consecutive contact nodes in each row and a
+/// union–find forest over them.
+#[derive(Debug, Clone, Default)]
+pub struct LabelScratch {
+    /// (row, first column, last column) of each run, in raster order.
+    runs: Vec<(usize, usize, usize)>,
+    /// Union–find parent of each run; a root is the first run of its component.
+    parent: Vec<u32>,
+    /// Patch index of each run.
+    patch: Vec<u32>,
+}
+
 /// Label the 8-connected components of `contact` (dense over `win`); `label[k]` gets the
-/// patch index or `u32::MAX`. `stack` is scratch. Returns the number of patches.
-pub fn label(win: &Window, contact: &[bool], label: &mut [u32], stack: &mut Vec<usize>) -> usize {
+/// patch index or `u32::MAX`. Patches are numbered in the raster order (row by row) of their
+/// first node. By runs: each row's runs of consecutive contact nodes join the runs of the
+/// row below that they touch (8-connected: overlapping or diagonally adjacent), so the cost
+/// is a scan of the flags plus a few unions per row, not eight tests per node. Returns the
+/// number of patches.
+pub fn label(win: &Window, contact: &[bool], label: &mut [u32], s: &mut LabelScratch) -> usize {
     for l in label.iter_mut() {
         *l = u32::MAX;
     }
-    // stack entries pack the node as lj << HALF | li (no division per visited node)
-    const HALF: u32 = usize::BITS / 2;
     let (ni, nj) = (win.ni, win.nj);
-    let mut n = 0u32;
-    for sj in 0..nj {
-        for si in 0..ni {
-            let start = sj * ni + si;
-            if !contact[start] || label[start] != u32::MAX {
+    s.runs.clear();
+    s.parent.clear();
+    let mut prev = 0..0;
+    for lj in 0..nj {
+        let row = &contact[lj * ni..(lj + 1) * ni];
+        let start = s.runs.len();
+        let mut li = 0;
+        while li < ni {
+            if !row[li] {
+                li += 1;
                 continue;
             }
-            label[start] = n;
-            stack.clear();
-            stack.push(sj << HALF | si);
-            while let Some(e) = stack.pop() {
-                let (li, lj) = (e & ((1 << HALF) - 1), e >> HALF);
-                if li > 0 && lj > 0 && li + 1 < ni && lj + 1 < nj {
-                    // an interior node (all of them on an SCM window, whose edge nodes lie
-                    // outside the object): the eight neighbours without bounds tests, in the
-                    // same order
-                    for b in lj - 1..=lj + 1 {
-                        let row = b * ni;
-                        for a in li - 1..=li + 1 {
-                            let q = row + a;
-                            if contact[q] && label[q] == u32::MAX {
-                                label[q] = n;
-                                stack.push(b << HALF | a);
-                            }
-                        }
-                    }
-                    continue;
-                }
-                for b in lj.saturating_sub(1)..=(lj + 1).min(nj - 1) {
-                    for a in li.saturating_sub(1)..=(li + 1).min(ni - 1) {
-                        let q = b * ni + a;
-                        if contact[q] && label[q] == u32::MAX {
-                            label[q] = n;
-                            stack.push(b << HALF | a);
-                        }
-                    }
+            let first = li;
+            while li < ni && row[li] {
+                li += 1;
+            }
+            let last = li - 1;
+            let r = s.runs.len() as u32;
+            s.runs.push((lj, first, last));
+            s.parent.push(r);
+            for p in prev.clone() {
+                let (_, a0, a1) = s.runs[p];
+                if a0 <= last + 1 && first <= a1 + 1 {
+                    // union by the smaller index: the root stays the component's first run
+                    let (ra, rb) = (find(&mut s.parent, p as u32), find(&mut s.parent, r));
+                    let (lo, hi) = (ra.min(rb), ra.max(rb));
+                    s.parent[hi as usize] = lo;
                 }
             }
-            n += 1;
         }
+        prev = start..s.runs.len();
+    }
+    // patch numbers in the order of the components' first runs
+    s.patch.clear();
+    let mut n = 0u32;
+    for r in 0..s.runs.len() {
+        let root = find(&mut s.parent, r as u32) as usize;
+        let l = if root == r {
+            n += 1;
+            n - 1
+        } else {
+            s.patch[root]
+        };
+        s.patch.push(l);
+        let (lj, first, last) = s.runs[r];
+        label[lj * ni + first..=lj * ni + last].fill(l);
     }
     n as usize
 }
 
+/// Root of run `r`, halving the path on the way.
+fn find(parent: &mut [u32], mut r: u32) -> u32 {
+    while parent[r as usize] != r {
+        let up = parent[parent[r as usize] as usize];
+        parent[r as usize] = up;
+        r = up;
+    }
+    r
+}
+
 /// Contour length of each patch by marching squares over the window; adds into
 /// `patches[p].contour`. `phi` is z − z_p where the object is seen (`tri != NO_HIT`).
+/// `bbox` bounds the contact nodes (inside `win`): only the cells with a corner in it are
+/// visited (the others hold no contact corner and add nothing).
+#[allow(clippy::too_many_arguments)]
 pub fn contour_lengths(
     win: &Window,
+    bbox: &Window,
     h: f64,
     contact: &[bool],
     phi: &[f64],
@@ -105,8 +139,12 @@ pub fn contour_lengths(
     }
     // corner order around a cell: (0,0), (1,0), (1,1), (0,1)
     const CORNER: [(usize, usize); 4] = [(0, 0), (1, 0), (1, 1), (0, 1)];
-    for cj in 0..win.nj - 1 {
-        for ci in 0..win.ni - 1 {
+    // cell (ci, cj) has corners ci..=ci + 1, cj..=cj + 1 (window-local)
+    let (bi0, bj0) = ((bbox.i0 - win.i0) as usize, (bbox.j0 - win.j0) as usize);
+    let ci_range = bi0.saturating_sub(1)..(bi0 + bbox.ni).min(win.ni - 1);
+    let cj_range = bj0.saturating_sub(1)..(bj0 + bbox.nj).min(win.nj - 1);
+    for cj in cj_range {
+        for ci in ci_range.clone() {
             let idx = |c: usize| (cj + CORNER[c].1) * win.ni + ci + CORNER[c].0;
             let k = [idx(0), idx(1), idx(2), idx(3)];
             let inside = [contact[k[0]], contact[k[1]], contact[k[2]], contact[k[3]]];
@@ -168,6 +206,75 @@ pub fn contour_lengths(
                 dist(pts[e[0]], pts[e[1]])
             };
             patches[p as usize].contour += len * h;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The flood fill the run labelling replaced: 8-neighbours from each start node in raster
+    /// order.
+    fn flood_fill(win: &Window, contact: &[bool]) -> (Vec<u32>, usize) {
+        let (ni, nj) = (win.ni, win.nj);
+        let mut label = vec![u32::MAX; ni * nj];
+        let mut n = 0u32;
+        let mut stack = Vec::new();
+        for start in 0..ni * nj {
+            if !contact[start] || label[start] != u32::MAX {
+                continue;
+            }
+            label[start] = n;
+            stack.push(start);
+            while let Some(k) = stack.pop() {
+                let (li, lj) = (k % ni, k / ni);
+                for b in lj.saturating_sub(1)..=(lj + 1).min(nj - 1) {
+                    for a in li.saturating_sub(1)..=(li + 1).min(ni - 1) {
+                        let q = b * ni + a;
+                        if contact[q] && label[q] == u32::MAX {
+                            label[q] = n;
+                            stack.push(q);
+                        }
+                    }
+                }
+            }
+            n += 1;
+        }
+        (label, n as usize)
+    }
+
+    #[test]
+    fn run_labels_match_the_flood_fill_on_random_fields() {
+        // a small xorshift: fields from sparse specks to nearly full, with snakes and
+        // diagonal-only links among them
+        let mut x = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut rnd = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let mut scratch = LabelScratch::default();
+        for case in 0..400 {
+            let (ni, nj) = (1 + (rnd() % 23) as usize, 1 + (rnd() % 19) as usize);
+            let fill = (case % 10) as u64;
+            let win = Window {
+                i0: -3,
+                j0: 5,
+                ni,
+                nj,
+            };
+            let contact: Vec<bool> = (0..ni * nj).map(|_| rnd() % 10 < fill).collect();
+            let (want, n_want) = flood_fill(&win, &contact);
+            let mut got = vec![7; ni * nj];
+            let n_got = label(&win, &contact, &mut got, &mut scratch);
+            assert_eq!(
+                (n_got, &got),
+                (n_want, &want),
+                "case {case}: {ni} x {nj} window, fill {fill}/10: run labels against the \
+                 flood fill"
+            );
         }
     }
 }
