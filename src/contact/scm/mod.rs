@@ -490,6 +490,35 @@ fn flex_soil(
     o.flex_delta[seg]
 }
 
+/// Adds `value(q, patch)` of every contact node (dense index q, in `cnodes` order) into
+/// `sums[patch]`. The running sum stays in a register while the patch repeats (one patch
+/// in most steps), instead of a load and store per node: the same additions in the same
+/// order.
+fn sum_by_patch(
+    cnodes: &[(usize, i64, i64)],
+    label: &[u32],
+    sums: &mut [f64],
+    value: impl Fn(usize, usize) -> f64,
+) {
+    let mut run: Option<(usize, f64)> = None;
+    for &(q, _, _) in cnodes {
+        let l = label[q] as usize;
+        let acc = match run {
+            Some((rl, acc)) if rl == l => acc,
+            _ => {
+                if let Some((rl, acc)) = run {
+                    sums[rl] = acc;
+                }
+                sums[l]
+            }
+        };
+        run = Some((l, acc + value(q, l)));
+    }
+    if let Some((rl, acc)) = run {
+        sums[rl] = acc;
+    }
+}
+
 /// Slip of a wheel object (DESIGN.md §8): ω r_ref against the hub speed along its heading in
 /// the base plane; 0 below 1e-4 m/s.
 fn wheel_slip(
@@ -735,13 +764,14 @@ impl ContactModel for ScmContact {
             o.patch_k
                 .extend(o.patches.iter().map(|p| soil.bekker_k(p.b_eff).max(0.0)));
             // mean Bekker pressure with γ = 1 per patch (the γ exponent needs it)
-            for &(q, _, _) in &o.cnodes {
-                let l = o.label[q] as usize;
-                o.patches[l].mean_pressure += o.patch_k[l] * o.zn[q];
-            }
+            o.patch_sum.clear();
+            o.patch_sum.resize(o.patches.len(), 0.0);
+            sum_by_patch(&o.cnodes, &o.label, &mut o.patch_sum, |q, l| {
+                o.patch_k[l] * o.zn[q]
+            });
             let tb = Instant::now();
-            for p in o.patches.iter_mut() {
-                p.mean_pressure /= p.nodes.max(1) as f64;
+            for (p, &sum) in o.patches.iter_mut().zip(&o.patch_sum) {
+                p.mean_pressure = sum / p.nodes.max(1) as f64;
             }
             if seed_gamma {
                 // γ is a smooth field over the patch: recompute it when the patch has moved
@@ -774,9 +804,7 @@ impl ContactModel for ScmContact {
                     // mean exactly 1 per patch (one pass for the sums, one for the division)
                     o.patch_sum.clear();
                     o.patch_sum.resize(o.patches.len(), 0.0);
-                    for &(q, _, _) in &o.cnodes {
-                        o.patch_sum[o.label[q] as usize] += o.gamma[q];
-                    }
+                    sum_by_patch(&o.cnodes, &o.label, &mut o.patch_sum, |q, _| o.gamma[q]);
                     for (sum, p) in o.patch_sum.iter_mut().zip(&o.patches) {
                         *sum /= p.nodes.max(1) as f64;
                     }

@@ -26,6 +26,21 @@ fn ceil_i(x: f64) -> i64 {
     if (t as f64) < x { t + 1 } else { t }
 }
 
+/// The least of three finite values (a zero's sign aside, `a.min(b).min(c)` without the
+/// NaN handling).
+#[inline]
+fn min3(a: f64, b: f64, c: f64) -> f64 {
+    let m = if b < a { b } else { a };
+    if c < m { c } else { m }
+}
+
+/// The greatest of three finite values (see [`min3`]).
+#[inline]
+fn max3(a: f64, b: f64, c: f64) -> f64 {
+    let m = if b > a { b } else { a };
+    if c > m { c } else { m }
+}
+
 /// A rectangle of grid nodes: i0..i0+ni along x of the base frame, j0..j0+nj along y.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Window {
@@ -140,8 +155,7 @@ pub fn rasterise_posed(
             verts_b[ib as usize],
             verts_b[ic as usize],
         );
-        let ymin = a.y.min(b.y).min(c.y);
-        let ymax = a.y.max(b.y).max(c.y);
+        let (ymin, ymax) = (min3(a.y, b.y, c.y), max3(a.y, b.y, c.y));
         // half-open fill rule, [ymin, ymax) × [x_left, x_right): abutting triangles (and a
         // shape whose edge runs through a node row) claim each node exactly once
         let ja0 = ceil_i(ymin * inv_h).max(j_lo);
@@ -151,8 +165,7 @@ pub fn rasterise_posed(
         }
         // no node column in the x-range (a row's ends are interpolated along the edges and may
         // overshoot the corners by round-off: the margin of 1e-6 node keeps this test exact)
-        let xmin = a.x.min(b.x).min(c.x);
-        let xmax = a.x.max(b.x).max(c.x);
+        let (xmin, xmax) = (min3(a.x, b.x, c.x), max3(a.x, b.x, c.x));
         let (ci0, ci1) = (
             ceil_i(xmin * inv_h - 1e-6).max(i_lo),
             (ceil_i(xmax * inv_h + 1e-6) - 1).min(i_hi),
@@ -175,8 +188,9 @@ pub fn rasterise_posed(
         // the facet's plane: z = z_a − (n_x (x − x_a) + n_y (y − y_a)) / n_z
         let (gx, gy) = (-n_b.x / n_b.z, -n_b.y / n_b.z);
         // the sloped edges as (y_lo, y_hi, x at y_lo, dx/dy): one division per edge, not per
-        // row; a (near-)horizontal edge bounds its own row by its two end points
-        let mut edges = [(0.0, 0.0, 0.0, 0.0); 3];
+        // row; a (near-)horizontal edge bounds its own row by its two end points. Unused
+        // slots hold no row (y_lo = f64::MAX)
+        let mut edges = [(f64::MAX, f64::MIN, 0.0, 0.0); 3];
         let mut ne = 0;
         let mut flat: Option<(f64, f64, f64, f64)> = None;
         for (p, q) in [(a, b), (b, c), (c, a)] {
@@ -189,24 +203,24 @@ pub fn rasterise_posed(
                 flat = Some((lo.y, hi.y, lo.x.min(hi.x), lo.x.max(hi.x)));
             }
         }
-        for j in ja0..=ja1 {
+        for j in ja0..ja1 + 1 {
             let y = j as f64 * h;
-            // the row's x-interval inside the triangle (scanline)
+            // the row's x-interval inside the triangle (scanline): every slot evaluated and
+            // the edges holding the row selected, without a branch per edge (the values are
+            // finite, so the selections are the minimum and maximum)
             let (mut xl, mut xr) = (f64::INFINITY, f64::NEG_INFINITY);
-            for &(ylo, yhi, xlo, slope) in &edges[..ne] {
-                if y < ylo || y > yhi {
-                    continue;
-                }
+            for &(ylo, yhi, xlo, slope) in &edges {
                 let x = xlo + (y - ylo) * slope;
-                xl = xl.min(x);
-                xr = xr.max(x);
+                let holds = (y >= ylo) & (y <= yhi);
+                xl = if holds & (x < xl) { x } else { xl };
+                xr = if holds & (x > xr) { x } else { xr };
             }
             if let Some((ylo, yhi, x0, x1)) = flat
                 && y >= ylo - 1e-15
                 && y <= yhi + 1e-15
             {
-                xl = xl.min(x0);
-                xr = xr.max(x1);
+                xl = if x0 < xl { x0 } else { xl };
+                xr = if x1 > xr { x1 } else { xr };
             }
             if xl > xr {
                 continue;
@@ -228,10 +242,9 @@ pub fn rasterise_posed(
             }
             let row = win.index(i0, j);
             let z_row = a.z + gx * (i0 as f64 * h - a.x) + gy * (y - a.y);
-            for (m, i) in (i0..=i1).enumerate() {
+            for m in 0..(i1 - i0 + 1) as usize {
                 let zz = z_row + gx * (m as f64 * h);
                 let k = row + m;
-                let _ = i;
                 if zz < z[k] {
                     z[k] = zz;
                     tri[k] = t;
