@@ -134,8 +134,9 @@ struct ObjScratch {
     flex_nodes: Vec<(u16, u32, f64, f64)>,
     flex_sorted: Vec<(u16, u32, f64, f64)>,
     /// The nodes of one segment that can carry pressure: (cos, v_n, z_ref − z, z_p, sigma_y,
-    /// loose, loose_sink).
-    flex_live: Vec<[f64; 7]>,
+    /// loose, loose_sink), and the last exact Bekker power at the node (z₀, z₀^n,
+    /// n z₀^(n−1); z₀ = 0: none yet).
+    flex_live: Vec<[f64; 10]>,
     flex_start: Vec<u32>,
     flex_touched: Vec<bool>,
     /// Per patch: Bekker stiffness k_c/b_eff + k_phi, and a sum (scratch).
@@ -190,7 +191,7 @@ pub struct ScmContact {
     /// Highest committed z_ref (m).
     max_ref: f64,
     gamma: GammaScratch,
-    stack: Vec<usize>,
+    labels: patch::LabelScratch,
     pub state: Vec<ObjectSoilState>,
     /// Soil-flow bookkeeping.
     pub flow: FlowCounters,
@@ -221,7 +222,7 @@ impl ScmContact {
             base_max,
             max_ref: f64::NEG_INFINITY,
             gamma: GammaScratch::default(),
-            stack: Vec::new(),
+            labels: Default::default(),
             state: vec![ObjectSoilState::default(); objects],
             flow: FlowCounters::default(),
             dt: 0.0,
@@ -438,24 +439,48 @@ fn flex_soil(
                     node.sigma_y,
                     node.loose,
                     node.loose_sink,
+                    0.0,
+                    0.0,
+                    0.0,
                 ]);
             }
         }
-        let live = &o.flex_live;
+        let live = &mut o.flex_live;
         let force = |d: f64| {
             let mut f = 0.0;
-            for &[cos, v_n, top, z_p, sigma_y, loose, loose_sink] in live {
+            for e in live.iter_mut() {
+                let [cos, v_n, top, z_p, sigma_y, loose, loose_sink, z0, p0, s0] = *e;
                 let zi = top - d / cos;
                 if zi <= z_p {
                     continue;
                 }
-                let zn = if n_exp == 1.0 { zi } else { zi.powf(n_exp) };
                 let sigma = if loose > 0.0 {
+                    let zn = if n_exp == 1.0 { zi } else { zi.powf(n_exp) };
                     law.stress_loose(zi, zn, z_p, sigma_y, loose, loose_sink, k_bekker, v_n)
                         .stress
                         .sigma
+                } else if n_exp == 1.0 {
+                    law.stress_with(zi, zi, z_p, sigma_y, k_bekker, v_n).sigma
                 } else {
-                    law.stress_with(zi, zn, z_p, sigma_y, k_bekker, v_n).sigma
+                    // most nodes here are elastic, and an elastic node's stress needs no z^n:
+                    // for n > 1, z^n lies above its tangent at the node's last exact power
+                    // (z₀, p₀ = z₀^n, slope s₀), so γk times the tangent (less a 1e-9 slack
+                    // for the rounding of powf and of the tangent) bounds p_B from below; where
+                    // the elastic stress stays under it, σ is what the law gives, bit for bit
+                    let p_lower = if n_exp > 1.0 && z0 > 0.0 {
+                        let rise = s0 * (zi - z0);
+                        k_bekker * (p0 + rise - 1e-9 * (p0 + rise.abs()))
+                    } else {
+                        0.0
+                    };
+                    match law.elastic_below(zi, z_p, v_n, p_lower) {
+                        Some(sigma) => sigma,
+                        None => {
+                            let zn = zi.powf(n_exp);
+                            e[7..10].copy_from_slice(&[zi, zn, n_exp * zn / zi]);
+                            law.stress_with(zi, zn, z_p, sigma_y, k_bekker, v_n).sigma
+                        }
+                    }
                 };
                 f += sigma * h * h / cos;
             }
@@ -537,6 +562,35 @@ fn passive_face(
     r.k_p * (r.unit_weight * d + load) + 2.0 * r.cohesion * r.k_p.sqrt()
 }
 
+/// Adds `value(q, patch)` of every contact node (dense index q, in `cnodes` order) into
+/// `sums[patch]`. The running sum stays in a register while the patch repeats (one patch
+/// in most steps), instead of a load and store per node: the same additions in the same
+/// order.
+fn sum_by_patch(
+    cnodes: &[(usize, i64, i64)],
+    label: &[u32],
+    sums: &mut [f64],
+    value: impl Fn(usize, usize) -> f64,
+) {
+    let mut run: Option<(usize, f64)> = None;
+    for &(q, _, _) in cnodes {
+        let l = label[q] as usize;
+        let acc = match run {
+            Some((rl, acc)) if rl == l => acc,
+            _ => {
+                if let Some((rl, acc)) = run {
+                    sums[rl] = acc;
+                }
+                sums[l]
+            }
+        };
+        run = Some((l, acc + value(q, l)));
+    }
+    if let Some((rl, acc)) = run {
+        sums[rl] = acc;
+    }
+}
+
 /// Slip of a wheel object (DESIGN.md §8): ω r_ref against the hub speed along its heading in
 /// the base plane; 0 below 1e-4 m/s.
 fn wheel_slip(
@@ -593,7 +647,7 @@ impl ContactModel for ScmContact {
             objs,
             counters,
             gamma,
-            stack,
+            labels,
             state,
             step,
             grid,
@@ -621,17 +675,17 @@ impl ContactModel for ScmContact {
             let n = o.win.len();
             o.contact.clear();
             o.contact.resize(n, false);
-            o.phi.clear();
-            o.phi.resize(n, 0.0);
             o.label.clear();
             o.label.resize(n, u32::MAX);
             o.gamma.clear();
             o.gamma.resize(n, 1.0);
-            o.zn.clear();
-            o.zn.resize(n, 0.0);
             o.next.clear();
             o.next.extend_from_slice(&o.nodes);
-            o.flow.clear();
+            // sized, not cleared: φ is written wherever the object is seen and read only
+            // there (contour), z^n and the flow inputs at every contact node and read only
+            // at contact nodes (forces, soil flow)
+            o.phi.resize(n, 0.0);
+            o.zn.resize(n, 0.0);
             o.flow.resize(n, NodeFlow::default());
             // slip-sinkage, empirical: n = n₀ + n₁ s (Ding et al. 2011) with the wheel's slip
             let pose_wo = kin.pose_wb[obj.body] * obj.pose_bo;
@@ -720,7 +774,7 @@ impl ContactModel for ScmContact {
             if !any {
                 continue;
             }
-            let np = patch::label(&o.win, &o.contact, &mut o.label, stack);
+            let np = patch::label(&o.win, &o.contact, &mut o.label, labels);
             o.patches.clear();
             o.patches.resize(np, Patch::default());
             let (mut xmin, mut xmax, mut ymin, mut ymax) = (i64::MAX, i64::MIN, i64::MAX, i64::MIN);
@@ -738,8 +792,15 @@ impl ContactModel for ScmContact {
                     ymax = ymax.max(j);
                 }
             }
+            let bbox = Window {
+                i0: xmin,
+                j0: ymin,
+                ni: (xmax - xmin + 1) as usize,
+                nj: (ymax - ymin + 1) as usize,
+            };
             patch::contour_lengths(
                 &o.win,
+                &bbox,
                 h,
                 &o.contact,
                 &o.phi,
@@ -775,13 +836,14 @@ impl ContactModel for ScmContact {
             o.patch_k
                 .extend(o.patches.iter().map(|p| soil.bekker_k(p.b_eff).max(0.0)));
             // mean Bekker pressure with γ = 1 per patch (the γ exponent needs it)
-            for &(q, _, _) in &o.cnodes {
-                let l = o.label[q] as usize;
-                o.patches[l].mean_pressure += o.patch_k[l] * o.zn[q];
-            }
+            o.patch_sum.clear();
+            o.patch_sum.resize(o.patches.len(), 0.0);
+            sum_by_patch(&o.cnodes, &o.label, &mut o.patch_sum, |q, l| {
+                o.patch_k[l] * o.zn[q]
+            });
             let tb = Instant::now();
-            for p in o.patches.iter_mut() {
-                p.mean_pressure /= p.nodes.max(1) as f64;
+            for (p, &sum) in o.patches.iter_mut().zip(&o.patch_sum) {
+                p.mean_pressure = sum / p.nodes.max(1) as f64;
             }
             if seed_gamma {
                 // γ is a smooth field over the patch: recompute it when the patch has moved
@@ -814,9 +876,7 @@ impl ContactModel for ScmContact {
                     // mean exactly 1 per patch (one pass for the sums, one for the division)
                     o.patch_sum.clear();
                     o.patch_sum.resize(o.patches.len(), 0.0);
-                    for &(q, _, _) in &o.cnodes {
-                        o.patch_sum[o.label[q] as usize] += o.gamma[q];
-                    }
+                    sum_by_patch(&o.cnodes, &o.label, &mut o.patch_sum, |q, _| o.gamma[q]);
                     for (sum, p) in o.patch_sum.iter_mut().zip(&o.patches) {
                         *sum /= p.nodes.max(1) as f64;
                     }
