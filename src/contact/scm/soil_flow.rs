@@ -355,7 +355,7 @@ pub struct ErosionScratch {
 
 /// Flag: an object holds the node this step (it takes part in no pair).
 const HELD: u8 = 1;
-/// Flag: the node holds material above z0 (z_ref > z0).
+/// Flag: the node holds soil that may slide (above z0, or loose with `scm.loose_deposits`).
 const MATERIAL: u8 = 2;
 
 /// Erosion over a rectangle of nodes (read from and written back to the grid). Nodes held
