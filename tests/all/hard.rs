@@ -791,7 +791,9 @@ grid_spacing = {}
             let scm = sim.scm().unwrap();
             let f = scm.flow;
             b.volume_error = (f.compacted + f.deposited - f.displaced).abs() / f.displaced;
-            b.surface_error = (volume_above_z0(&scm.grid) - f.deposited).abs() / f.deposited;
+            // loose soil pressed out again (`scm.loose_deposits`; none by default) left z_ref
+            b.surface_error =
+                (volume_above_z0(&scm.grid) - (f.deposited - f.pressed)).abs() / f.deposited;
             b.residual = f.residual;
             b.closed = true;
         }
@@ -859,9 +861,9 @@ grid_spacing = {}
         1e-9,
     );
     crate::support::assert_rel(
-        "traverse: volume above z0 = deposited (m³)",
+        "traverse: volume above z0 = deposited − pressed (m³)",
         volume,
-        f.deposited,
+        f.deposited - f.pressed,
         1e-6,
     );
     let worst = |e: fn(&Minute) -> f64| minutes.iter().map(e).fold(0.0, f64::max);
@@ -872,7 +874,7 @@ grid_spacing = {}
         1e-9,
     );
     assert_within(
-        "traverse: worst minute-end |above z0 − deposited| / deposited",
+        "traverse: worst minute-end |above z0 − (deposited − pressed)| / deposited",
         worst(|b| b.surface_error),
         0.0,
         1e-6,
