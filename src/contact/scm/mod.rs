@@ -29,7 +29,9 @@ use std::time::Instant;
 use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 use self::patch::Patch;
-use self::pressure::{GammaScratch, PressureLaw, gamma_exponent, gamma_patch, gamma_sharpening};
+use self::pressure::{
+    GammaScratch, LooseStress, PressureLaw, gamma_exponent, gamma_patch, gamma_sharpening,
+};
 use self::raster::{NO_HIT, Window, rasterise_posed};
 use self::shear::ShearLaw;
 use self::side_wall::{Rankine, WallState, WallWheel};
@@ -963,22 +965,21 @@ impl ContactModel for ScmContact {
                 let v_n = v.dot(&n_base);
                 let kb = o.patch_k[l as usize];
                 let gk = o.gamma[q] * kb;
-                let (mut s, loose, loose_sink, pressed) = if node.loose > 0.0 {
-                    let ls = law.stress_loose(
-                        z,
-                        o.zn[q],
-                        node.z_p,
-                        node.sigma_y,
-                        node.loose,
-                        node.loose_sink,
-                        gk,
-                        v_n,
-                    );
-                    (ls.stress, ls.loose, ls.loose_sink, ls.pressed)
-                } else {
-                    let s = law.stress_with(z, o.zn[q], node.z_p, node.sigma_y, gk, v_n);
-                    (s, 0.0, 0.0, 0.0)
-                };
+                let LooseStress {
+                    stress: mut s,
+                    loose,
+                    loose_sink,
+                    pressed,
+                } = law.stress_loose(
+                    z,
+                    o.zn[q],
+                    node.z_p,
+                    node.sigma_y,
+                    node.loose,
+                    node.loose_sink,
+                    gk,
+                    v_n,
+                );
                 // a steep face (a grouser's, a wall's) pushes the soil beside it: at most the
                 // passive earth pressure there (see `passive_face`)
                 if cfg.options.passive_faces && -n_w.dot(&n_base) < COS_STEEP {

@@ -302,6 +302,7 @@ impl PressureLaw {
     /// The stress at a node whose top `loose` metres are loose soil (deposited or eroded onto
     /// it, DESIGN.md §6.8) pressed `loose_sink` so far, over soil that has yielded at
     /// `sigma_y` with plastic sinkage `z_p`; `z` and `z_pow_n` as in [`PressureLaw::stress`].
+    /// With no loose layer (`loose` = 0) it is [`PressureLaw::stress_with`].
     ///
     /// The loose layer is virgin soil of its own: an object pressing it `pen = z − z_p` below
     /// the surface meets its Bekker pressure γ k (loose_sink + pen)^n, purely plastic (loose
@@ -328,7 +329,8 @@ impl PressureLaw {
         v_n: f64,
     ) -> LooseStress {
         let pen = z - z_p;
-        if pen <= 0.0 {
+        // out of contact, or no loose layer: the node's own law
+        if pen <= 0.0 || loose <= 0.0 {
             return LooseStress {
                 stress: self.stress_with(z, z_pow_n, z_p, sigma_y, gk, v_n),
                 loose,

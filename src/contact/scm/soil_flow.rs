@@ -302,6 +302,7 @@ pub fn displace(
             if layer > 0.0 && vh2 > 0.0 {
                 let vhn = vh2.sqrt();
                 let vol = layer * h * h;
+                // into the excavation buffer (spread adds to `dep`; swapped in and out, no copy)
                 std::mem::swap(&mut border.dep, &mut border.exc);
                 let placed = spread(win, h, border, k, [v[0] / vhn, v[1] / vhn], vol);
                 std::mem::swap(&mut border.dep, &mut border.exc);
