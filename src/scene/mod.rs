@@ -109,17 +109,18 @@ pub struct ScmOptions {
     /// through the whole suite switched on, and it does not yet give the rut guidance it was
     /// built for.
     pub side_walls: bool,
-    /// Steep faces press the soil beside them at most with its passive earth pressure
-    /// (`contact::scm`, `passive_face`). Default false, as `loose_deposits`: on, the two
-    /// end the slipping grousered wheel's runaway (mss-d, s = 0.9: 54 N instead of 381 N,
-    /// the smooth wheel no longer pulls more than T/r), but the grousers then lose drawbar
-    /// pull on mss-d at every slip and the whole-rover drawbar and multi-pass tests change;
-    /// they have not been through the suite switched on.
+    /// The flanks of grousers the grid resolves press the soil beside them at most with its
+    /// passive earth pressure (`contact::scm`, `passive_face`). Default true: it ends the
+    /// slipping grousered wheel's runaway (mss-d, s = 0.9: 103 N instead of 421 N) and
+    /// leaves moderate slip nearly as it was (s = 0.5: 124 N against 133 N); whole rovers at
+    /// their default grids (coarser than their grousers) are not affected.
     pub passive_faces: bool,
     /// Loose deposits (`PressureLaw::stress_loose`, `soil_flow`): soil deposited or eroded
     /// onto a node stays loose (its own Bekker law, pressed out of the node's top) until
     /// pressed through; only loose soil erodes; deposits and erosion keep out of the room
-    /// under an object. Default false (see `passive_faces`).
+    /// under an object. Default false: switched on, the grousered rovers at their coarse
+    /// default grids sink and lose drawbar pull at s = 0.5 (mer 529 N at s = 0.25, 324 N at
+    /// 0.5, sinkage 40 mm) while smooth ones do not (mer 358 → 650 N).
     pub loose_deposits: bool,
 }
 
@@ -514,7 +515,7 @@ fn resolve_scm(spec: &spec::ScmSpec, src: &SourceFile, errs: &mut Vec<InputError
         soil_flow: spec.soil_flow.unwrap_or(true),
         erosion: spec.erosion.unwrap_or(true),
         side_walls: spec.side_walls.unwrap_or(false),
-        passive_faces: spec.passive_faces.unwrap_or(false),
+        passive_faces: spec.passive_faces.unwrap_or(true),
         loose_deposits: spec.loose_deposits.unwrap_or(false),
         slip_sinkage: [
             SlipSinkage::Off,

@@ -36,6 +36,7 @@ use self::raster::{NO_HIT, Window, rasterise_posed};
 use self::shear::ShearLaw;
 use self::side_wall::{Rankine, WallState, WallWheel};
 use self::soil_flow::{FlowCounters, NodeFlow};
+use super::objects::Envelope;
 use super::{ContactModel, ContactObject, ObjectForce, ObjectKind};
 use crate::dynamics::Kinematics;
 use crate::scene::{ForceLaw, PressureDistribution, ScmOptions, SlipSinkage};
@@ -81,7 +82,7 @@ pub struct ScmCounters {
     pub clamp_k_c: u64,
     /// Node-steps that yielded.
     pub yielded_nodes: u64,
-    /// Node-steps whose steep face was held to the passive earth pressure.
+    /// Node-steps whose grouser flank was held to the passive earth pressure.
     pub passive_nodes: u64,
     /// Nodes where a lower object surface took the node from another object.
     pub shared_nodes: u64,
@@ -89,6 +90,9 @@ pub struct ScmCounters {
     pub committed_nodes: u64,
     /// Node-steps of soil trapped between grousers (sheared at the tip radius).
     pub trapped_nodes: u64,
+    /// Node-steps of soil pressed by the rim between grousers (sheared at the tip radius by
+    /// the soil's strength).
+    pub gap_nodes: u64,
     /// Object-steps whose γ was computed, and carried over.
     pub gamma_computed: u64,
     pub gamma_reused: u64,
@@ -514,23 +518,74 @@ fn flex_soil(
 /// that bears on the soil below.
 const COS_STEEP: f64 = std::f64::consts::FRAC_1_SQRT_2;
 
-/// The most a steep face (a grouser's, a wall's) can press the soil beside it: Rankine's
-/// passive earth pressure at the depth of the contact point below the soil surface ahead,
-/// with that surface's load as surcharge, p = K_p (γ d + q) + 2 c √K_p (Rankine 1857, the
-/// cohesive term of Bell 1915).
+/// The soil a grousered rim presses between two grousers. It lies inside the cylinder
+/// through the grouser tips and moves with the wheel (the grousers on either side carry it),
+/// so it does not slide on the rim: it shears on the soil beneath it at the tip radius, by
+/// the soil's strength c + σ tan φ rather than the rim interface's c_a + σ tan δ (Wong,
+/// *Theory of Ground Vehicles*, §2.4, the shear surface of a lugged wheel through the lug
+/// tips). The rim's normal stress stays where the rim presses; the shear acts at the point
+/// of the tip cylinder on the same radius, tangent to it, its displacement following the
+/// tip's velocity. A grouser's own tip and flanks keep the interface law.
+struct GapShear<'a> {
+    envelope: Envelope,
+    on_grouser: &'a [bool],
+    pose_ow: Isometry3<f64>,
+    law: ShearLaw,
+}
+
+impl GapShear<'_> {
+    /// Whether triangle `tri` is a grouser's flank or tip (an unknown triangle counts as one).
+    fn on_grouser(&self, tri: u32) -> bool {
+        self.on_grouser.get(tri as usize).copied().unwrap_or(true)
+    }
+
+    /// The tip-cylinder point (world) on the radius through the rim point `x_w` hit by
+    /// triangle `tri`, and the cylinder's outward normal there, if the triangle is rim
+    /// between grousers.
+    fn tip(
+        &self,
+        tri: u32,
+        x_w: &Point3<f64>,
+        pose_wo: &Isometry3<f64>,
+    ) -> Option<(Point3<f64>, Vector3<f64>)> {
+        if self.on_grouser(tri) {
+            return None;
+        }
+        let x_o = self.pose_ow * x_w;
+        let rho = x_o.x.hypot(x_o.z);
+        if rho <= 0.0 || rho >= self.envelope.radius || x_o.y.abs() > self.envelope.half_width {
+            return None;
+        }
+        let (cx, cz) = (x_o.x / rho, x_o.z / rho);
+        let r = self.envelope.radius;
+        Some((
+            pose_wo * Point3::new(cx * r, x_o.y, cz * r),
+            pose_wo.rotation * Vector3::new(cx, 0.0, cz),
+        ))
+    }
+}
+
+/// The most a grouser's flank can press the soil beside it (`scm.passive_faces`, on by
+/// default): Rankine's passive earth pressure at the depth of the contact point below the
+/// soil surface ahead, with that surface's load as surcharge, p = K_p (γ d + q) + 2 c √K_p
+/// (Rankine 1857, the cohesive term of Bell 1915).
 ///
 /// The SCM's Bekker law is a bearing law: a node's pressure is what the soil column under a
-/// plate at that sinkage carries. A face steeper than 45° does not bear on the column, it
+/// plate at that sinkage carries. A flank steeper than 45° does not bear on the column, it
 /// pushes the soil beside it sideways, and soil pushed sideways fails in a passive wedge at
 /// a far lower pressure: a grouser of a wheel slipping at 90 % that has dug its hole
 /// 5 cm deep met 100–200 kPa of Bekker pressure on its face (the column's strength at
-/// that depth), and the wheel pulled 2.5 times its load. `q` is the object's node under
-/// test, `(i, j)` its grid node, `z_obj` the contact point's height, `push` the face
-/// normal's base-plane part (toward the soil). The soil ahead is the node one grid step
-/// along `push`: d is its surface height less z_obj (at least 0), and q is its Bekker
-/// pressure if the object presses it too (the rim's load on the soil a grouser pushes),
-/// else 0. Wall friction and the log-spiral wedge of a rough face are left out (Rankine's
-/// smooth wall: the lower bound); the face's Janosi shear acts along it as before.
+/// that depth), and the wheel pulled 1.5 times its load. Only the flanks of grousers the
+/// grid resolves are held (a rim's steep front on a deeply sunk small wheel still bears on
+/// the soil it climbs: held to the vertical wall's K_p, mer's front rims at 40 mm lost their
+/// support; on a grid coarser than the grouser a flank is hit only where it happens to
+/// cross a node). `q` is the object's node under test, `(i, j)` its grid node, `z_obj` the
+/// contact point's height, `push` the face normal's base-plane part (toward the soil). The
+/// soil ahead is the node one grid step along `push`: d is its surface height less z_obj
+/// (at least 0), and q is its Bekker pressure if the object presses it too (the rim's load
+/// on the soil a grouser pushes), else 0. Wall friction and the log-spiral wedge of a rough
+/// face are left out (Rankine's smooth wall: the lower bound); the face's Janosi shear acts
+/// along it as before.
 fn passive_face(
     o: &ObjScratch,
     r: &Rankine,
@@ -948,6 +1003,23 @@ impl ContactModel for ScmContact {
                 k: soil.shear_modulus_k,
             };
             let pose_wo = kin.pose_wb[obj.body] * obj.pose_bo;
+            // a grousered wheel on a grid that resolves its grousers: soil the rim presses
+            // between two grousers is trapped and carried with the wheel, so it shears on the
+            // soil under it at the tip radius (see `GapShear`)
+            let gap = obj
+                .envelope
+                .filter(|e| h <= e.thickness * (1.0 + 1e-9))
+                .zip(obj.wheel.as_ref())
+                .map(|(envelope, wheel)| GapShear {
+                    envelope,
+                    on_grouser: &wheel.triangle_on_grouser,
+                    pose_ow: pose_wo.inverse(),
+                    law: ShearLaw {
+                        adhesion: soil.cohesion,
+                        tan_delta: soil.friction_angle.tan(),
+                        ..shear_law
+                    },
+                });
             let f = &mut forces[k];
             let mut contact_nodes = 0;
             let mut stiffness = 0.0;
@@ -982,7 +1054,10 @@ impl ContactModel for ScmContact {
                 );
                 // a steep face (a grouser's, a wall's) pushes the soil beside it: at most the
                 // passive earth pressure there (see `passive_face`)
-                if cfg.options.passive_faces && -n_w.dot(&n_base) < COS_STEEP {
+                if cfg.options.passive_faces
+                    && -n_w.dot(&n_base) < COS_STEEP
+                    && gap.as_ref().is_some_and(|g| g.on_grouser(o.tri[q]))
+                {
                     let nb = rot_wb.inverse() * n_w;
                     let cap = passive_face(o, &cfg.rankine, q, i, j, z_obj, [nb.x, nb.y]);
                     if s.sigma > cap {
@@ -1019,12 +1094,30 @@ impl ContactModel for ScmContact {
                 let j_abs = j_new.norm();
                 let cos = (-n_w.dot(&n_base)).max(COS_75);
                 let da = h * h / cos;
-                let force = match cfg.options.force_law {
-                    ForceLaw::BekkerJanosi => {
+                let at_tip = gap
+                    .as_ref()
+                    .filter(|_| -n_w.dot(&n_base) >= COS_STEEP)
+                    .and_then(|g| g.tip(o.tri[q], &x_w, &pose_wo));
+                let mut j_keep = j_new;
+                let force = match (cfg.options.force_law, at_tip, gap.as_ref()) {
+                    (ForceLaw::BekkerJanosi, Some((x_tip, n_tip)), Some(g)) => {
+                        // the rim's normal stress where it presses; the shear of the trapped
+                        // soil on the soil under it, at the tip radius, at the soil's strength
+                        let v_tip = kin.point_velocity(obj.body, &x_tip);
+                        j_keep = shear::advance(&j_prev, &v_tip, &n_tip, dt);
+                        let jt = j_keep.norm();
+                        let tau = g.law.stress(s.sigma, jt);
+                        let shear = shear::direction_of(&j_keep, jt) * (tau * da);
+                        f.add(kin, &x_tip, &shear);
+                        normal_force += shear.dot(&n_base);
+                        counters.gap_nodes += 1;
+                        -n_w * (s.sigma * da)
+                    }
+                    (ForceLaw::BekkerJanosi, _, _) => {
                         let tau = shear_law.stress(s.sigma, j_abs);
                         (-n_w * s.sigma + shear::direction_of(&j_new, j_abs) * tau) * da
                     }
-                    ForceLaw::Dlr2010 => {
+                    (ForceLaw::Dlr2010, _, _) => {
                         // the seed's F_i = ((c, c, 0) + p diag(tan φ, tan φ, 1)) n_i + μ p t_i in
                         // the base frame, n_i the soil's push (−n_obj), t_i against sliding
                         let nb = rot_wb.inverse() * (-n_w);
@@ -1054,7 +1147,7 @@ impl ContactModel for ScmContact {
                 nn.loose = loose;
                 nn.loose_sink = loose_sink;
                 nn.z_ref -= pressed;
-                nn.shear = [j_new.x, j_new.y, j_new.z];
+                nn.shear = [j_keep.x, j_keep.y, j_keep.z];
                 nn.in_contact = true;
                 nn.stamp = step;
                 // flow inputs: the surface velocity in the base frame, and the slip speed where
@@ -1285,6 +1378,8 @@ impl ContactModel for ScmContact {
             ("scm.clamp_k_c".into(), c.clamp_k_c as f64),
             ("scm.yielded_nodes".into(), c.yielded_nodes as f64),
             ("scm.passive_nodes".into(), c.passive_nodes as f64),
+            ("scm.trapped_nodes".into(), c.trapped_nodes as f64),
+            ("scm.gap_nodes".into(), c.gap_nodes as f64),
             ("scm.shared_nodes".into(), c.shared_nodes as f64),
             ("scm.committed_nodes".into(), c.committed_nodes as f64),
             ("scm.flow.displaced_m3".into(), self.flow.displaced),
