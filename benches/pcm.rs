@@ -46,6 +46,7 @@ fn wheel_object() -> ContactObject {
         wheel: None,
         flex: None,
         envelope: None,
+        homogenised: false,
         bvh,
         mesh,
     }

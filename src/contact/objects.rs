@@ -44,6 +44,10 @@ pub struct ContactObject {
     /// The grouser-tip cylinder of a grousered wheel: soil inside it is trapped between
     /// grousers and sheared at the tip radius (SCM).
     pub envelope: Option<Envelope>,
+    /// A grousered wheel built as the cylinder through its grouser tips, because the soil
+    /// grid does not resolve the grousers ([`ObjectOptions::grid_spacing`]): its surface
+    /// shears on soil (the SCM takes the soil's c and φ, not the rim interface's).
+    pub homogenised: bool,
     /// Radius of a sphere about the object origin holding the mesh (broad phase).
     pub bounding_radius: f64,
     /// AABB tree of the mesh (object frame).
@@ -77,6 +81,7 @@ impl ContactObject {
             wheel: None,
             flex: None,
             envelope: None,
+            homogenised: false,
             bounding_radius,
             bvh,
         }
@@ -140,10 +145,12 @@ pub struct FlexRim {
 }
 
 impl FlexRim {
-    pub fn new(surface: &WheelSurface, f: &crate::design::FlexibleRim) -> Self {
+    /// The rim of `surface`; the segments' stiffness and damping are per arc length of the
+    /// rim radius `rim_radius` (the surface's, or the rim under a grouser envelope).
+    pub fn new(surface: &WheelSurface, f: &crate::design::FlexibleRim, rim_radius: f64) -> Self {
         let s = f.segments.max(1) as usize;
         let tau = std::f64::consts::TAU;
-        let arc = tau * surface.rim_radius / s as f64;
+        let arc = tau * rim_radius / s as f64;
         let triangle_segment = surface
             .mesh
             .triangles
@@ -339,6 +346,12 @@ pub struct ObjectOptions {
     /// rays, and a ruled rim needs no cross-sections); hard contact wants 4–8 friction
     /// elements across the width (None).
     pub width_divisions: Option<u32>,
+    /// Spacing of the soil grid (m), None without soil. A wheel whose grousers are thinner
+    /// than it is built as the cylinder through the grouser tips (`homogenised`): on such a
+    /// grid a grouser is hit only where it happens to cross a node, so it flickers in and out
+    /// of contact, and the grid cannot hold the soil between grousers either; that soil
+    /// moves with the wheel, so the wheel shears soil on soil at the tip radius.
+    pub grid_spacing: Option<f64>,
 }
 
 /// Build every contact object of a model. `base_dir` resolves URDF mesh file names.
@@ -349,8 +362,21 @@ pub fn build_objects(
 ) -> Result<Vec<ContactObject>, Error> {
     let mut out = Vec::new();
     for (k, w) in model.wheels.iter().enumerate() {
-        let surface =
-            wheel_surface_with(&w.params, options.vertex_spacing, options.width_divisions)?;
+        let unresolved = |g: &crate::design::Grousers| {
+            options
+                .grid_spacing
+                .is_some_and(|h| h > g.thickness * (1.0 + 1e-9))
+        };
+        let homogenised = w.params.grousers.as_ref().filter(|g| unresolved(g));
+        let params = match homogenised {
+            Some(g) => crate::design::WheelParams {
+                radius: w.params.radius + g.height,
+                grousers: None,
+                ..w.params
+            },
+            None => w.params,
+        };
+        let surface = wheel_surface_with(&params, options.vertex_spacing, options.width_divisions)?;
         let mut obj = ContactObject::new(
             w.name.clone(),
             ObjectKind::Wheel(k),
@@ -359,9 +385,10 @@ pub fn build_objects(
             surface.mesh.clone(),
         );
         if let Some(f) = w.params.flexible {
-            obj.flex = Some(FlexRim::new(&surface, &f));
+            obj.flex = Some(FlexRim::new(&surface, &f, w.params.radius));
         }
-        if let Some(g) = w.params.grousers {
+        obj.homogenised = homogenised.is_some();
+        if let Some(g) = w.params.grousers.filter(|_| !obj.homogenised) {
             obj.envelope = Some(Envelope {
                 radius: w.params.radius + g.height,
                 half_width: 0.5 * w.params.width,

@@ -127,7 +127,8 @@ pub fn resolve(model: &Model, scene: &Scene) -> Resolution {
         {
             warnings.push(format!(
                 "grid spacing {h:.4} m is coarser than the grouser thickness {:.4} m of {}: \
-                 grousers will flicker in and out of contact; use --set fidelity.grid_spacing={:.4}",
+                 the wheel is modelled as the cylinder through its grouser tips, shearing soil \
+                 on soil; use --set fidelity.grid_spacing={:.4} to resolve the grousers",
                 g.thickness, w.name, g.thickness
             ));
             break;

@@ -111,16 +111,17 @@ pub struct ScmOptions {
     pub side_walls: bool,
     /// The flanks of grousers the grid resolves press the soil beside them at most with its
     /// passive earth pressure (`contact::scm`, `passive_face`). Default true: it ends the
-    /// slipping grousered wheel's runaway (mss-d, s = 0.9: 103 N instead of 421 N) and
-    /// leaves moderate slip nearly as it was (s = 0.5: 124 N against 133 N); whole rovers at
-    /// their default grids (coarser than their grousers) are not affected.
+    /// slipping grousered wheel's runaway (mss-d, s = 0.9, loose deposits off: 103 N instead
+    /// of 421 N); whole rovers at their default grids (coarser than their grousers, which are
+    /// then their tip cylinders) are not affected.
     pub passive_faces: bool,
     /// Loose deposits (`PressureLaw::stress_loose`, `soil_flow`): soil deposited or eroded
     /// onto a node stays loose (its own Bekker law, pressed out of the node's top) until
     /// pressed through; only loose soil erodes; deposits and erosion keep out of the room
-    /// under an object. Default false: switched on, the grousered rovers at their coarse
-    /// default grids sink and lose drawbar pull at s = 0.5 (mer 529 N at s = 0.25, 324 N at
-    /// 0.5, sinkage 40 mm) while smooth ones do not (mer 358 → 650 N).
+    /// under an object. Default true: without it a deposit on a compacted rut is as stiff as
+    /// the rut and each deposit-and-press cycle deepens the node's Bekker reference, so a
+    /// slipping wheel rides on its own deposits (a smooth wheel on mss-d pulled DP/W 0.52
+    /// at s = 0.9 with tan δ = 0.39, mer's sinkage fell from s = 0.25 to 0.5).
     pub loose_deposits: bool,
 }
 
@@ -516,7 +517,7 @@ fn resolve_scm(spec: &spec::ScmSpec, src: &SourceFile, errs: &mut Vec<InputError
         erosion: spec.erosion.unwrap_or(true),
         side_walls: spec.side_walls.unwrap_or(false),
         passive_faces: spec.passive_faces.unwrap_or(true),
-        loose_deposits: spec.loose_deposits.unwrap_or(false),
+        loose_deposits: spec.loose_deposits.unwrap_or(true),
         slip_sinkage: [
             SlipSinkage::Off,
             SlipSinkage::Empirical,

@@ -234,6 +234,7 @@ impl<'a> Simulation<'a> {
                 collision_shapes: !model.fixed_base,
                 plate,
                 width_divisions: scene.soil().is_some().then_some(1),
+                grid_spacing: scene.soil().is_some().then_some(resolution.grid_spacing),
             },
             base_dir,
         )?;

@@ -118,6 +118,10 @@ pub fn build_scm(
         .iter()
         .map(|o| {
             let (adhesion, friction) = match o.kind {
+                // the cylinder through unresolved grousers shears soil on soil
+                ObjectKind::Wheel(_) if o.homogenised => {
+                    (Some(soil.cohesion), Some(soil.friction_angle))
+                }
                 ObjectKind::Wheel(w) => (
                     model.wheels[w].params.interface_adhesion,
                     model.wheels[w].params.interface_friction,

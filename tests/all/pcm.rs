@@ -47,6 +47,7 @@ fn object(name: &str, mesh: TriMesh) -> ContactObject {
         wheel: None,
         flex: None,
         envelope: None,
+        homogenised: false,
         bounding_radius,
         bvh,
     }
@@ -463,6 +464,7 @@ fn floating_body(
             collision_shapes: true,
             plate: None,
             width_divisions: None,
+            grid_spacing: None,
         },
         path.parent().unwrap(),
     )

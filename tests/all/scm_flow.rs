@@ -165,43 +165,72 @@ fn displaced_volume_is_compacted_or_deposited_exactly_and_erosion_reaches_repose
         f.deposited - f.pressed,
         1e-9,
     );
-    // no pair whose upper node holds material above z0 is steeper than repose (+ tolerance)
+    // no pair whose upper node holds soil that may slide is steeper than repose (+ tolerance):
+    // soil above z0, or with `scm.loose_deposits` (the default) loose soil; the rest (a
+    // compacted rut's wall) stands as the wheel left it
     let tan_psi = scm.cfg.soil.repose_angle.tan();
     let h = scm.grid.spacing();
+    let loose = scm.cfg.options.loose_deposits;
+    let movable = |n: &regolith::terrain::Node| {
+        if loose { n.loose } else { n.z_ref - n.z0 }
+    };
     // nodes held by the wheel in the last step are out of erosion's reach
-    let last = scm
-        .grid
-        .tiles()
-        .flat_map(|t| t.nodes.iter())
-        .map(|n| n.stamp)
-        .max()
-        .unwrap();
+    let nodes = || {
+        scm.grid.tiles().flat_map(|t| {
+            t.nodes.iter().enumerate().map(move |(k, n)| {
+                (
+                    t.origin.0 + (k % 32) as i64,
+                    t.origin.1 + (k / 32) as i64,
+                    n,
+                )
+            })
+        })
+    };
+    let last = nodes().map(|(_, _, n)| n.stamp).max().unwrap();
+    // with loose deposits, soil slides under the wheel only up to its underside: the
+    // nodes within a radius of the last patch, across its width, are under that roof
+    let (mut i0, mut i1, mut j0, mut j1) = (i64::MAX, i64::MIN, i64::MAX, i64::MIN);
+    for (i, j, n) in nodes() {
+        if n.stamp == last {
+            (i0, i1, j0, j1) = (i0.min(i), i1.max(i), j0.min(j), j1.max(j));
+        }
+    }
+    let reach = (model.wheels[0].params.radius / h).ceil() as i64;
+    let roofed =
+        |i: i64, j: i64| loose && (i0 - reach..=i1 + reach).contains(&i) && (j0..=j1).contains(&j);
     let mut worst: f64 = 0.0;
-    for t in scm.grid.tiles() {
-        for (k, n) in t.nodes.iter().enumerate() {
-            let (i, j) = (t.origin.0 + (k % 32) as i64, t.origin.1 + (k / 32) as i64);
-            for (di, dj, run) in [
-                (1, 0, h),
-                (0, 1, h),
-                (1, 1, h * 2f64.sqrt()),
-                (-1, 1, h * 2f64.sqrt()),
-            ] {
-                let m = scm.grid.node(i + di, j + dj);
-                if n.stamp == last || m.stamp == last {
-                    continue;
-                }
-                let (hn, hm) = (n.z_ref - n.z_p, m.z_ref - m.z_p);
-                let (up, dh) = if hn >= hm {
-                    (n, hn - hm)
-                } else {
-                    (&m, hm - hn)
-                };
-                if up.z_ref - up.z0 > 0.0 {
-                    worst = worst.max(dh / run - tan_psi);
-                }
+    let mut checked = 0;
+    for (i, j, n) in nodes() {
+        for (di, dj, run) in [
+            (1, 0, h),
+            (0, 1, h),
+            (1, 1, h * 2f64.sqrt()),
+            (-1, 1, h * 2f64.sqrt()),
+        ] {
+            let m = scm.grid.node(i + di, j + dj);
+            if n.stamp == last || m.stamp == last || roofed(i, j) || roofed(i + di, j + dj) {
+                continue;
+            }
+            let (hn, hm) = (n.z_ref - n.z_p, m.z_ref - m.z_p);
+            let (up, dh) = if hn >= hm {
+                (n, hn - hm)
+            } else {
+                (&m, hm - hn)
+            };
+            if movable(up) > 0.0 {
+                worst = worst.max(dh / run - tan_psi);
+                checked += 1;
             }
         }
     }
+    eprintln!(
+        "{checked} pairs with soil that may slide on their upper node (loose deposits: {loose}); \
+         steepest {worst:+.3e} against tan ψ"
+    );
+    assert!(
+        checked > 100,
+        "only {checked} pairs had soil that may slide"
+    );
     assert!(
         worst <= EROSION_TOLERANCE,
         "a slope exceeds tan ψ by {worst:.3e} (tolerance {EROSION_TOLERANCE:.1e})"
