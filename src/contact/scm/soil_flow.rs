@@ -350,8 +350,11 @@ pub struct ErosionScratch {
     /// The surface height against gravity of each node, kept equal to its formula from the
     /// node (recomputed at every transfer).
     heights: Vec<f64>,
-    /// The object's underside over each node (along the base normal; +∞ where none).
+    /// The object's underside over each node (along the base normal; +∞ where none); empty
+    /// without an object.
     roofs: Vec<f64>,
+    /// Per row: may it hold material (see [`erode`]).
+    rows: Vec<bool>,
 }
 
 /// Flag: an object holds the node this step (it takes part in no pair).
@@ -385,38 +388,66 @@ pub fn erode(
         flags,
         heights,
         roofs,
+        rows,
     } = scratch;
     grid.read_window(win.i0, win.j0, win.ni, win.nj, scratch);
+    // the roofs only with an object to hold the soil under (else +∞ everywhere: read as such)
     roofs.clear();
-    for lj in 0..win.nj {
-        for li in 0..win.ni {
-            let (i, j) = (win.i0 + li as i64, win.j0 + lj as i64);
-            roofs.push(match roof {
-                Some((w, z)) if w.contains(i, j) => z[w.index(i, j)],
-                _ => f64::INFINITY,
-            });
+    if let Some((w, z)) = roof {
+        for lj in 0..win.nj {
+            for li in 0..win.ni {
+                let (i, j) = (win.i0 + li as i64, win.j0 + lj as i64);
+                roofs.push(if w.contains(i, j) {
+                    z[w.index(i, j)]
+                } else {
+                    f64::INFINITY
+                });
+            }
         }
     }
+    let roof_at = |roofs: &[f64], k: usize| {
+        if roof.is_some() {
+            roofs[k]
+        } else {
+            f64::INFINITY
+        }
+    };
     // what may slide: loose soil (`scm.loose_deposits`), else anything above z0
     let movable = |n: &Node| if loose_only { n.loose } else { n.z_ref - n.z0 };
     let has_material = |n: &Node| if movable(n) > 0.0 { MATERIAL } else { 0 };
-    flags.clear();
-    flags.extend(
-        scratch
-            .iter()
-            .map(|n| has_material(n) | if n.stamp == step { HELD } else { 0 }),
-    );
     let (ni, nj) = (win.ni, win.nj);
     // height against gravity of the surface of local node (li, lj)
     let height = |n: &Node, li: usize, lj: usize| {
         let (x, y) = (li as f64 * h, lj as f64 * h);
         x * up_b[0] + y * up_b[1] + (n.z_ref - n.z_p) * up_b[2]
     };
+    // the flags and heights in one pass; `rows[lj]`: may row lj hold material (set when any
+    // of its nodes has held some during this call: a superset, so that a pair of rows
+    // without any is skipped whole, as its pairs would all be)
+    let n = ni * nj;
+    flags.clear();
+    flags.resize(n, 0);
     heights.clear();
-    for lj in 0..nj {
-        for li in 0..ni {
-            heights.push(height(&scratch[lj * ni + li], li, lj));
+    heights.resize(n, 0.0);
+    rows.clear();
+    rows.resize(nj, false);
+    let lines = scratch
+        .chunks_exact(ni)
+        .zip(flags.chunks_exact_mut(ni))
+        .zip(heights.chunks_exact_mut(ni));
+    for (lj, ((nodes, fl), hs)) in lines.enumerate() {
+        let mut any = 0;
+        for (li, ((n, f), hgt)) in nodes
+            .iter()
+            .zip(fl.iter_mut())
+            .zip(hs.iter_mut())
+            .enumerate()
+        {
+            *f = has_material(n) | if n.stamp == step { HELD } else { 0 };
+            any |= *f;
+            *hgt = height(n, li, lj);
         }
+        rows[lj] = any & MATERIAL != 0;
     }
     // neighbour offsets: east, north, north-east, north-west
     let pairs: [(i64, i64); 4] = [(1, 0), (0, 1), (1, 1), (-1, 1)];
@@ -436,65 +467,99 @@ pub fn erode(
         residual = 0.0_f64;
         let mut moved = 0.0;
         for lj in 0..nj {
+            // every pair of a node in row lj lies in rows lj and lj + 1: with no material in
+            // either, none moves anything (and nothing else changes)
+            let next_row = lj + 1 < nj;
+            if !(rows[lj] || (next_row && rows[lj + 1])) {
+                continue;
+            }
             for li in 0..ni {
                 let k = lj * ni + li;
                 // a node held by an object this step takes part in no pair
                 if flags[k] & HELD != 0 {
                     continue;
                 }
-                for ((&(di, dj), &run), &rise) in pairs.iter().zip(&runs).zip(&rises) {
-                    let (a, b) = (li as i64 + di, lj + dj as usize);
-                    if a < 0 || b >= nj || a >= ni as i64 {
-                        continue;
+                // no material at the node nor at any of its pair partners (read now: the
+                // transfers so far are in): every pair below would be passed over
+                let mut near = flags[k];
+                if li + 1 < ni {
+                    near |= flags[k + 1];
+                }
+                if next_row {
+                    near |= flags[k + ni];
+                    if li + 1 < ni {
+                        near |= flags[k + ni + 1];
                     }
-                    let a = a as usize;
-                    let m = b * ni + a;
-                    // only material above z0 moves: a pair with none on either side is settled
-                    if (flags[k] | flags[m]) & MATERIAL == 0 || flags[m] & HELD != 0 {
-                        continue;
+                    if li > 0 {
+                        near |= flags[k + ni - 1];
                     }
-                    let (hk, hm) = (heights[k], heights[m]);
-                    let (up, lo, dh) = if hk >= hm {
-                        (k, m, hk - hm)
-                    } else {
-                        (m, k, hm - hk)
-                    };
-                    let excess = dh - rise;
-                    if excess <= 0.0 {
-                        continue;
+                }
+                if near & MATERIAL == 0 {
+                    continue;
+                }
+                // the pairs east, north, north-east, north-west in that order, each only
+                // where its partner lies inside
+                macro_rules! pair {
+                    ($a:expr, $b:expr, $p:expr) => {{
+                        let (a, b, run, rise): (usize, usize, f64, f64) =
+                            ($a, $b, runs[$p], rises[$p]);
+                        let m = b * ni + a;
+                        // only material above z0 moves: a pair with none on either side is
+                        // settled
+                        if (flags[k] | flags[m]) & MATERIAL != 0 && flags[m] & HELD == 0 {
+                            let (hk, hm) = (heights[k], heights[m]);
+                            let (up, lo, dh) = if hk >= hm {
+                                (k, m, hk - hm)
+                            } else {
+                                (m, k, hm - hk)
+                            };
+                            let excess = dh - rise;
+                            let material = movable(&scratch[up]);
+                            if excess > 0.0 && material > 0.0 {
+                                // moving half the excess levels the pair; never more than the
+                                // material above z0 (a pair whose upper node gives all it holds
+                                // is settled: it counts no residual)
+                                let level = 0.5 * excess / up_b[2].max(1e-6);
+                                let room = (roof_at(roofs, lo) - scratch[lo].surface()).max(0.0);
+                                if level < material && level < room {
+                                    residual = residual.max(excess / run);
+                                }
+                                let t = level.min(material).min(room);
+                                if t > 0.0 {
+                                    scratch[up].z_ref -= t;
+                                    scratch[lo].z_ref += t;
+                                    if loose_only {
+                                        take_loose(&mut scratch[up], t);
+                                        scratch[lo].loose += t;
+                                    }
+                                    flags[up] = (flags[up] & HELD) | has_material(&scratch[up]);
+                                    flags[lo] = (flags[lo] & HELD) | has_material(&scratch[lo]);
+                                    let ((ui, uj), (wi, wj)) = if up == k {
+                                        ((li, lj), (a, b))
+                                    } else {
+                                        ((a, b), (li, lj))
+                                    };
+                                    rows[uj] = true;
+                                    rows[wj] = true;
+                                    heights[up] = height(&scratch[up], ui, uj);
+                                    heights[lo] = height(&scratch[lo], wi, wj);
+                                    moved += t * h * h;
+                                }
+                            }
+                        }
+                    }};
+                }
+                if li + 1 < ni {
+                    pair!(li + 1, lj, 0);
+                }
+                if next_row {
+                    pair!(li, lj + 1, 1);
+                    if li + 1 < ni {
+                        pair!(li + 1, lj + 1, 2);
                     }
-                    let material = movable(&scratch[up]);
-                    if material <= 0.0 {
-                        continue;
+                    if li > 0 {
+                        pair!(li - 1, lj + 1, 3);
                     }
-                    // moving half the excess levels the pair; never more than the material
-                    // above z0 (a pair whose upper node gives all it holds is settled: it
-                    // counts no residual)
-                    let level = 0.5 * excess / up_b[2].max(1e-6);
-                    let room = (roofs[lo] - scratch[lo].surface()).max(0.0);
-                    if level < material && level < room {
-                        residual = residual.max(excess / run);
-                    }
-                    let t = level.min(material).min(room);
-                    if t <= 0.0 {
-                        continue;
-                    }
-                    scratch[up].z_ref -= t;
-                    scratch[lo].z_ref += t;
-                    if loose_only {
-                        take_loose(&mut scratch[up], t);
-                        scratch[lo].loose += t;
-                    }
-                    flags[up] = (flags[up] & HELD) | has_material(&scratch[up]);
-                    flags[lo] = (flags[lo] & HELD) | has_material(&scratch[lo]);
-                    let ((ui, uj), (wi, wj)) = if up == k {
-                        ((li, lj), (a, b))
-                    } else {
-                        ((a, b), (li, lj))
-                    };
-                    heights[up] = height(&scratch[up], ui, uj);
-                    heights[lo] = height(&scratch[lo], wi, wj);
-                    moved += t * h * h;
                 }
             }
         }
