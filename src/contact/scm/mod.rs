@@ -113,8 +113,9 @@ struct ObjScratch {
     win: Window,
     /// Committed soil over the window.
     nodes: Vec<Node>,
-    /// Proposed soil over the window.
+    /// Proposed soil over the window, valid where `staged` (elsewhere it is `nodes`).
     next: Vec<Node>,
+    staged: Vec<bool>,
     z: Vec<f64>,
     tri: Vec<u32>,
     contact: Vec<bool>,
@@ -681,8 +682,11 @@ impl ContactModel for ScmContact {
             o.label.resize(n, u32::MAX);
             o.gamma.clear();
             o.gamma.resize(n, 1.0);
-            o.next.clear();
-            o.next.extend_from_slice(&o.nodes);
+            // the proposed soil is staged node by node (`staged`): a node the step changes is
+            // copied from `nodes` first; elsewhere `next` holds stale values and is not read
+            o.staged.clear();
+            o.staged.resize(n, false);
+            o.next.resize(n, Node::pristine(0.0));
             // sized, not cleared: φ is written wherever the object is seen and read only
             // there (contour), z^n and the flow inputs at every contact node and read only
             // at contact nodes (forces, soil flow)
@@ -1048,7 +1052,9 @@ impl ContactModel for ScmContact {
                 } else {
                     h * h * soil.n * s.sigma / z.max(1e-6)
                 };
+                o.staged[q] = true;
                 let nn = &mut o.next[q];
+                *nn = node;
                 nn.z_p = s.z_p;
                 nn.sigma_y = s.sigma_y;
                 nn.loose = loose;
@@ -1115,7 +1121,9 @@ impl ContactModel for ScmContact {
                     let cos = (-n_w.dot(&n_base)).max(COS_75);
                     let tau = strength * (1.0 - (-j_new.norm() / shear_law.k).exp());
                     f.add(kin, &x_w, &(shear::direction(&j_new) * (tau * h * h / cos)));
+                    o.staged[q] = true;
                     let nn = &mut o.next[q];
+                    *nn = node;
                     nn.shear = [j_new.x, j_new.y, j_new.z];
                     nn.stamp = step;
                     counters.trapped_nodes += 1;
@@ -1199,7 +1207,9 @@ impl ContactModel for ScmContact {
             // the order of the two separate passes it replaces); max_ref is a maximum over
             // the same values
             for (q, i, j) in o.win.nodes() {
-                let changed = o.next[q] != o.nodes[q];
+                // a node not staged is unchanged (its proposed state is the committed one)
+                let staged = o.staged[q];
+                let changed = staged && o.next[q] != o.nodes[q];
                 let dep = o.dep[q];
                 if changed || dep != 0.0 {
                     let node = self.grid.node_mut(i, j);
@@ -1217,8 +1227,13 @@ impl ContactModel for ScmContact {
                         }
                     }
                 }
-                if o.next[q].z_ref > self.max_ref {
-                    self.max_ref = o.next[q].z_ref;
+                let z_ref = if staged {
+                    o.next[q].z_ref
+                } else {
+                    o.nodes[q].z_ref
+                };
+                if z_ref > self.max_ref {
+                    self.max_ref = z_ref;
                 }
             }
         }

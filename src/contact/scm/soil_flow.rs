@@ -208,8 +208,8 @@ fn spread_kernel(
 }
 
 /// Displacement, deposition and excavation of one object's window. `nodes` is the
-/// committed soil, `next` the proposed (its z_p already advanced; excavation lowers its
-/// z_ref here), `contact` the contact flags, `roof` the height of the object's underside
+/// committed soil, `next` the proposed, read and written at contact nodes only (its z_p
+/// already advanced; excavation lowers its z_ref here), `contact` the contact flags, `roof` the height of the object's underside
 /// over each node (+∞ where it is not above; `None`: deposits are not held to it), `flow`
 /// the node velocities. Deposit heights
 /// (m, along the base normal) go to `dep`; `border` is scratch. With `flow_on` false the
@@ -317,7 +317,8 @@ pub fn displace(
     // into the window, each border node's deposit up to the room under the object
     let mut roofed = 0.0;
     for ((&b, &d), &e) in border.node.iter().zip(&border.dep).zip(&border.exc) {
-        let room = roof.map_or(f64::INFINITY, |r| (r[b] - next[b].surface() - e).max(0.0));
+        // (a border node is out of contact: the step left its surface as committed)
+        let room = roof.map_or(f64::INFINITY, |r| (r[b] - nodes[b].surface() - e).max(0.0));
         let fits = d.min(room);
         roofed += (d - fits) * h * h;
         dep[b] += fits + e;
