@@ -145,6 +145,8 @@ struct ObjScratch {
     /// Per patch: Bekker stiffness k_c/b_eff + k_phi, and a sum (scratch).
     patch_k: Vec<f64>,
     patch_sum: Vec<f64>,
+    /// The bounding box of the contact nodes this step, in window offsets (empty: none).
+    cbox: Window,
     /// Contact nodes this step: (dense index, i, j), in dense order.
     cnodes: Vec<(usize, i64, i64)>,
     /// Mesh vertices posed in the base frame this step (those of the candidates), and the
@@ -777,6 +779,7 @@ impl ContactModel for ScmContact {
                 counters.side_wall_nodes += walls.loaded_nodes as u64;
                 counters.side_wall_dissipated_j += walls.dissipated_j;
             }
+            o.cbox = Window::default();
             if !any {
                 continue;
             }
@@ -803,6 +806,12 @@ impl ContactModel for ScmContact {
                 j0: ymin,
                 ni: (xmax - xmin + 1) as usize,
                 nj: (ymax - ymin + 1) as usize,
+            };
+            // in window offsets, for the soil flow
+            o.cbox = Window {
+                i0: bbox.i0 - o.win.i0,
+                j0: bbox.j0 - o.win.j0,
+                ..bbox
             };
             patch::contour_lengths(
                 &o.win,
@@ -1184,7 +1193,7 @@ impl ContactModel for ScmContact {
                 continue;
             }
             let n = o.win.len();
-            o.dep.clear();
+            // zero (displace zeroes it itself)
             o.dep.resize(n, 0.0);
             if opts.soil_flow || excavation.is_some() {
                 soil_flow::displace(
@@ -1194,6 +1203,7 @@ impl ContactModel for ScmContact {
                     opts.soil_flow,
                     excavation,
                     &o.contact,
+                    &o.cbox,
                     opts.loose_deposits.then_some(&o.z[..]),
                     &o.nodes,
                     &mut o.next,
@@ -1202,6 +1212,8 @@ impl ContactModel for ScmContact {
                     &mut o.dep,
                     &mut self.flow,
                 );
+            } else {
+                o.dep.fill(0.0);
             }
             // one pass: a node's new state, then its deposit (nodes are distinct, so this is
             // the order of the two separate passes it replaces); max_ref is a maximum over

@@ -208,7 +208,8 @@ fn spread_kernel(
 }
 
 /// Displacement, deposition and excavation of one object's window. `nodes` is the
-/// committed soil, `next` the proposed, read and written at contact nodes only (its z_p
+/// committed soil, `next` the proposed, read and written at contact nodes only (these lie in
+/// `cbox`, window-local node offsets) (its z_p
 /// already advanced; excavation lowers its z_ref here), `contact` the contact flags, `roof` the height of the object's underside
 /// over each node (+∞ where it is not above; `None`: deposits are not held to it), `flow`
 /// the node velocities. Deposit heights
@@ -228,6 +229,7 @@ pub fn displace(
     flow_on: bool,
     excavation: Option<f64>,
     contact: &[bool],
+    cbox: &Window,
     roof: Option<&[f64]>,
     nodes: &[Node],
     next: &mut [Node],
@@ -239,12 +241,22 @@ pub fn displace(
     for d in dep.iter_mut() {
         *d = 0.0;
     }
-    // border: nodes out of contact touching a contact node (8-neighbourhood)
+    // border: nodes out of contact touching a contact node (8-neighbourhood); the contact
+    // nodes lie in `cbox`, so the border within one node of it
     border.clear();
     let (ni, nj) = (win.ni, win.nj);
-    for lj in 0..nj {
+    let (ci0, cj0) = (cbox.i0 as usize, cbox.j0 as usize);
+    let (ci1, cj1) = (ci0 + cbox.ni, cj0 + cbox.nj);
+    let (ri0, ri1) = (ci0.saturating_sub(1), (ci1 + 1).min(ni));
+    // (no contact node: no border either)
+    let (rj0, rj1) = if cbox.is_empty() {
+        (0, 0)
+    } else {
+        (cj0.saturating_sub(1), (cj1 + 1).min(nj))
+    };
+    for lj in rj0..rj1 {
         let (b0, b1) = (lj.saturating_sub(1), (lj + 1).min(nj - 1));
-        for li in 0..ni {
+        for li in ri0..ri1 {
             let k = lj * ni + li;
             if contact[k] {
                 continue;
@@ -263,7 +275,7 @@ pub fn displace(
     border.exc.clear();
     border.exc.resize(border.node.len(), 0.0);
     let (mut displaced, mut compacted, mut deposited) = (0.0, 0.0, 0.0);
-    for k in 0..win.len() {
+    for k in (cj0..cj1).flat_map(|lj| (ci0..ci1).map(move |li| lj * ni + li)) {
         if !contact[k] {
             continue;
         }
