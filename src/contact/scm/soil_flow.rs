@@ -368,6 +368,8 @@ pub struct ErosionScratch {
     roofs: Vec<f64>,
     /// Per row: may it hold material (see [`erode`]).
     rows: Vec<bool>,
+    /// Per node of the row being swept: has it a pair steeper than tan ψ.
+    steep: Vec<bool>,
 }
 
 /// Flag: an object holds the node this step (it takes part in no pair).
@@ -402,6 +404,7 @@ pub fn erode(
         heights,
         roofs,
         rows,
+        steep,
     } = scratch;
     grid.read_window(win.i0, win.j0, win.ni, win.nj, scratch);
     // the roofs only with an object to hold the soil under (else +∞ everywhere: read as such)
@@ -486,10 +489,41 @@ pub fn erode(
             if !(rows[lj] || (next_row && rows[lj + 1])) {
                 continue;
             }
+            // which nodes of the row have a pair steeper than tan ψ (excess > 0, the pair
+            // test's own expression: |Δ| is the test's dh bit for bit), from the heights now;
+            // a transfer at node li changes heights in columns li − 1 ..= li + 1, so the
+            // marks of nodes up to li + 2 no longer hold and those are tested in full
+            steep.clear();
+            steep.resize(ni, false);
+            {
+                let h0 = &heights[lj * ni..][..ni];
+                let exceeds = |a: f64, b: f64, rise: f64| (a - b).abs() - rise > 0.0;
+                for (s, w) in steep[..ni - 1].iter_mut().zip(h0.windows(2)) {
+                    *s |= exceeds(w[0], w[1], rises[0]);
+                }
+                if next_row {
+                    let h1 = &heights[(lj + 1) * ni..][..ni];
+                    for ((s, &a), &b) in steep.iter_mut().zip(h0).zip(h1) {
+                        *s |= exceeds(a, b, rises[1]);
+                    }
+                    for ((s, &a), &b) in steep[..ni - 1].iter_mut().zip(h0).zip(&h1[1..]) {
+                        *s |= exceeds(a, b, rises[2]);
+                    }
+                    for ((s, &a), &b) in steep[1..].iter_mut().zip(&h0[1..]).zip(h1) {
+                        *s |= exceeds(a, b, rises[3]);
+                    }
+                }
+            }
+            let mut stale_to = 0;
             for li in 0..ni {
                 let k = lj * ni + li;
                 // a node held by an object this step takes part in no pair
                 if flags[k] & HELD != 0 {
+                    continue;
+                }
+                // no pair steeper than tan ψ (and no transfer since that was found): every
+                // pair below would be passed over
+                if !steep[li] && li >= stale_to {
                     continue;
                 }
                 // no material at the node nor at any of its pair partners (read now: the
@@ -556,6 +590,7 @@ pub fn erode(
                                     rows[wj] = true;
                                     heights[up] = height(&scratch[up], ui, uj);
                                     heights[lo] = height(&scratch[lo], wi, wj);
+                                    stale_to = li + 3;
                                     moved += t * h * h;
                                 }
                             }
