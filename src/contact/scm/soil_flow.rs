@@ -498,19 +498,39 @@ pub fn erode(
             {
                 let h0 = &heights[lj * ni..][..ni];
                 let exceeds = |a: f64, b: f64, rise: f64| (a - b).abs() - rise > 0.0;
-                for (s, w) in steep[..ni - 1].iter_mut().zip(h0.windows(2)) {
-                    *s |= exceeds(w[0], w[1], rises[0]);
-                }
                 if next_row {
                     let h1 = &heights[(lj + 1) * ni..][..ni];
-                    for ((s, &a), &b) in steep.iter_mut().zip(h0).zip(h1) {
-                        *s |= exceeds(a, b, rises[1]);
+                    // the interior nodes in one pass (all four partners inside), then the ends
+                    if ni >= 3 {
+                        let inner = steep[1..ni - 1]
+                            .iter_mut()
+                            .zip(&h0[1..ni - 1])
+                            .zip(&h0[2..])
+                            .zip(&h1[1..ni - 1])
+                            .zip(&h1[2..])
+                            .zip(&h1[..ni - 2]);
+                        for (((((s, &a), &e), &n), &ne), &nw) in inner {
+                            *s = exceeds(a, e, rises[0])
+                                | exceeds(a, n, rises[1])
+                                | exceeds(a, ne, rises[2])
+                                | exceeds(a, nw, rises[3]);
+                        }
                     }
-                    for ((s, &a), &b) in steep[..ni - 1].iter_mut().zip(h0).zip(&h1[1..]) {
-                        *s |= exceeds(a, b, rises[2]);
+                    for li in [0, ni - 1] {
+                        let a = h0[li];
+                        let mut st = exceeds(a, h1[li], rises[1]);
+                        if li + 1 < ni {
+                            st |=
+                                exceeds(a, h0[li + 1], rises[0]) | exceeds(a, h1[li + 1], rises[2]);
+                        }
+                        if li > 0 {
+                            st |= exceeds(a, h1[li - 1], rises[3]);
+                        }
+                        steep[li] = st;
                     }
-                    for ((s, &a), &b) in steep[1..].iter_mut().zip(&h0[1..]).zip(h1) {
-                        *s |= exceeds(a, b, rises[3]);
+                } else {
+                    for (s, w) in steep[..ni - 1].iter_mut().zip(h0.windows(2)) {
+                        *s = exceeds(w[0], w[1], rises[0]);
                     }
                 }
             }
