@@ -282,15 +282,21 @@ impl ScmContact {
                 f64::INFINITY,
                 f64::NEG_INFINITY,
             );
+            // (the three per-vertex slices of one length: one bounds test per vertex)
+            let pass = o.pass;
+            let vert_pass = &mut o.vert_pass[..nv];
+            let verts_b = &mut o.verts_b[..nv];
+            let verts_o = &obj.mesh.vertices[..nv];
+            let tris = &obj.mesh.triangles[..];
             for &t in &o.candidates {
-                for &v in &obj.mesh.triangles[t as usize] {
+                for &v in &tris[t as usize] {
                     let v = v as usize;
-                    if o.vert_pass[v] == o.pass {
+                    if vert_pass[v] == pass {
                         continue;
                     }
-                    o.vert_pass[v] = o.pass;
-                    let p = pose_bo * obj.mesh.vertices[v];
-                    o.verts_b[v] = p;
+                    vert_pass[v] = pass;
+                    let p = pose_bo * verts_o[v];
+                    verts_b[v] = p;
                     xmin = xmin.min(p.x);
                     xmax = xmax.max(p.x);
                     ymin = ymin.min(p.y);
