@@ -358,6 +358,72 @@ impl SoilGrid {
         }
     }
 
+    /// [`SoilGrid::write_window`] of the nodes marked by `bit` in `marks` (laid out as
+    /// `nodes`) alone, for a window whose other nodes hold what the grid holds (pristine
+    /// where untouched, as [`SoilGrid::read_window`] gives them): the same nodes stored and the
+    /// same tiles allocated, in the same order (a tile only for a segment with a marked node
+    /// that differs from pristine, the segment's other nodes being pristine).
+    ///
+    /// Panics if `nodes` or `marks` does not hold `ni * nj` entries.
+    #[allow(clippy::too_many_arguments)]
+    pub fn write_window_marked(
+        &mut self,
+        i0: i64,
+        j0: i64,
+        ni: usize,
+        nj: usize,
+        nodes: &[Node],
+        marks: &[u8],
+        bit: u8,
+    ) {
+        assert!(
+            nodes.len() == ni * nj && marks.len() == ni * nj,
+            "write_window_marked: {} nodes, {} marks for a {ni} × {nj} window",
+            nodes.len(),
+            marks.len()
+        );
+        let rows = nodes
+            .chunks_exact(ni.max(1))
+            .zip(marks.chunks_exact(ni.max(1)));
+        for (dj, (row, mrow)) in rows.take(nj).enumerate() {
+            let j = j0 + dj as i64;
+            let mut k = 0usize;
+            while k < ni {
+                let i = i0 + k as i64;
+                let (key, local) = split(i, j);
+                let len = (TILE_SIZE - (i & TILE_MASK) as usize).min(ni - k);
+                let (seg, mseg) = (&row[k..k + len], &mrow[k..k + len]);
+                k += len;
+                if mseg.iter().all(|&m| m & bit == 0) {
+                    continue;
+                }
+                let slot = match self.find_cached(key) {
+                    Some(slot) => Some(slot),
+                    None => {
+                        let touched = seg.iter().zip(mseg).enumerate().any(|(m, (n, &mk))| {
+                            mk & bit != 0
+                                && !n.is_pristine_over(base_z0(
+                                    &self.base,
+                                    self.spacing,
+                                    i + m as i64,
+                                    j,
+                                ))
+                        });
+                        touched.then(|| self.allocate(key))
+                    }
+                };
+                if let Some(slot) = slot {
+                    let dst = &mut self.slots[slot].nodes[local..local + len];
+                    for ((d, s), &mk) in dst.iter_mut().zip(seg).zip(mseg) {
+                        if mk & bit != 0 {
+                            *d = Node { z0: d.z0, ..*s };
+                        }
+                    }
+                }
+            }
+        }
+    }
+
     /// Number of tiles holding touched nodes.
     pub fn touched_tiles(&self) -> usize {
         self.active
@@ -537,6 +603,35 @@ mod tests {
         );
         // a reused tile is pristine apart from what was written
         assert_eq!(g.node(-2999, 5), Node::pristine(0.0));
+    }
+
+    #[test]
+    fn write_window_marked_stores_what_write_window_stores() {
+        // a window over one existing tile and untouched ones; some nodes changed and marked,
+        // one marked node changed back to pristine (its segment allocates nothing)
+        let (i0, j0, ni, nj) = (-40, -3, 80, 5);
+        let mut a = flat(0.01);
+        a.node_mut(5, 0).z_p = 0.01;
+        let mut b = a.clone();
+        let mut nodes = Vec::new();
+        a.read_window(i0, j0, ni, nj, &mut nodes);
+        let mut marks = vec![0u8; nodes.len()];
+        for &(k, dz) in &[
+            (3usize, 0.002),
+            (45, -0.001),
+            (2 * 80 + 70, 0.004),
+            (300, 0.0),
+        ] {
+            nodes[k].z_ref += dz;
+            marks[k] = 4;
+        }
+        a.write_window(i0, j0, ni, nj, &nodes);
+        b.write_window_marked(i0, j0, ni, nj, &nodes, &marks, 4);
+        let keys = |g: &SoilGrid| g.tiles().map(|t| t.origin).collect::<Vec<_>>();
+        assert_eq!(keys(&a), keys(&b));
+        for (ta, tb) in a.tiles().zip(b.tiles()) {
+            assert_eq!(ta.nodes, tb.nodes);
+        }
     }
 
     #[test]

@@ -358,7 +358,8 @@ fn take_loose(n: &mut Node, t: f64) {
 #[derive(Debug, Clone, Default)]
 pub struct ErosionScratch {
     nodes: Vec<Node>,
-    /// [`HELD`] and [`MATERIAL`] bits: the pair test reads these bytes, not the nodes.
+    /// [`HELD`], [`MATERIAL`] and [`MOVED`] bits: the pair test reads these bytes, not the
+    /// nodes.
     flags: Vec<u8>,
     /// The surface height against gravity of each node, kept equal to its formula from the
     /// node (recomputed at every transfer).
@@ -376,6 +377,8 @@ pub struct ErosionScratch {
 const HELD: u8 = 1;
 /// Flag: the node holds soil that may slide (above z0, or loose with `scm.loose_deposits`).
 const MATERIAL: u8 = 2;
+/// Flag: a transfer changed the node (it is written back).
+const MOVED: u8 = 4;
 
 /// Erosion over a rectangle of nodes (read from and written back to the grid). Nodes held
 /// by an object this step (stamped `step`) take part in no pair. `up_b` is the world up
@@ -599,8 +602,11 @@ pub fn erode(
                                         take_loose(&mut scratch[up], t);
                                         scratch[lo].loose += t;
                                     }
-                                    flags[up] = (flags[up] & HELD) | has_material(&scratch[up]);
-                                    flags[lo] = (flags[lo] & HELD) | has_material(&scratch[lo]);
+                                    let keep = HELD | MOVED;
+                                    flags[up] =
+                                        (flags[up] & keep) | has_material(&scratch[up]) | MOVED;
+                                    flags[lo] =
+                                        (flags[lo] & keep) | has_material(&scratch[lo]) | MOVED;
                                     let ((ui, uj), (wi, wj)) = if up == k {
                                         ((li, lj), (a, b))
                                     } else {
@@ -645,6 +651,7 @@ pub fn erode(
     c.erosion_residual = c.erosion_residual.max(residual);
     c.eroded += moved_total;
     if moved_total > 0.0 {
-        grid.write_window(win.i0, win.j0, win.ni, win.nj, scratch);
+        // the nodes a transfer changed (the others are as read)
+        grid.write_window_marked(win.i0, win.j0, win.ni, win.nj, scratch, flags, MOVED);
     }
 }
