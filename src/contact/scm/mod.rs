@@ -740,8 +740,11 @@ impl ContactModel for ScmContact {
                     n_exp,
                 );
             }
-            let mut any = false;
-            for q in 0..n {
+            // the contact nodes (dense index, i, j) in dense order, and their bounding box:
+            // the passes below visit only these
+            o.cnodes.clear();
+            let (mut xmin, mut xmax, mut ymin, mut ymax) = (i64::MAX, i64::MIN, i64::MAX, i64::MIN);
+            for (q, i, j) in o.win.nodes() {
                 if o.tri[q] == NO_HIT {
                     continue;
                 }
@@ -750,11 +753,16 @@ impl ContactModel for ScmContact {
                 o.phi[q] = phi;
                 if phi > 0.0 {
                     o.contact[q] = true;
-                    any = true;
+                    o.cnodes.push((q, i, j));
+                    xmin = xmin.min(i);
+                    xmax = xmax.max(i);
+                    ymin = ymin.min(j);
+                    ymax = ymax.max(j);
                     let z = (node.z_ref - o.z[q]).max(0.0);
                     o.zn[q] = if n_exp == 1.0 { z } else { z.powf(n_exp) };
                 }
             }
+            let any = !o.cnodes.is_empty();
             // side walls (stage 6), before the contact test: a wheel just off its rut floor
             // still has the rut walls beside it
             if let (true, ObjectKind::Wheel(_), Some(width)) = (
@@ -792,20 +800,9 @@ impl ContactModel for ScmContact {
             let np = patch::label(&o.win, &o.contact, &mut o.label, labels);
             o.patches.clear();
             o.patches.resize(np, Patch::default());
-            let (mut xmin, mut xmax, mut ymin, mut ymax) = (i64::MAX, i64::MIN, i64::MAX, i64::MIN);
-            // the contact nodes (dense index, i, j) in dense order: the passes below visit
-            // only these
-            o.cnodes.clear();
-            for (q, i, j) in o.win.nodes() {
-                let l = o.label[q];
-                if l != u32::MAX {
-                    o.cnodes.push((q, i, j));
-                    o.patches[l as usize].nodes += 1;
-                    xmin = xmin.min(i);
-                    xmax = xmax.max(i);
-                    ymin = ymin.min(j);
-                    ymax = ymax.max(j);
-                }
+            // (every contact node is labelled)
+            for &(q, _, _) in &o.cnodes {
+                o.patches[o.label[q] as usize].nodes += 1;
             }
             let bbox = Window {
                 i0: xmin,
