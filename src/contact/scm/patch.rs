@@ -143,15 +143,18 @@ pub fn contour_lengths(
     let (bi0, bj0) = ((bbox.i0 - win.i0) as usize, (bbox.j0 - win.j0) as usize);
     let ci_range = bi0.saturating_sub(1)..(bi0 + bbox.ni).min(win.ni - 1);
     let cj_range = bj0.saturating_sub(1)..(bj0 + bbox.nj).min(win.nj - 1);
+    let ni = win.ni;
     for cj in cj_range {
+        // the cell's lower and upper corner rows
+        let (r0, r1) = (&contact[cj * ni..][..ni], &contact[(cj + 1) * ni..][..ni]);
         for ci in ci_range.clone() {
-            let idx = |c: usize| (cj + CORNER[c].1) * win.ni + ci + CORNER[c].0;
-            let k = [idx(0), idx(1), idx(2), idx(3)];
-            let inside = [contact[k[0]], contact[k[1]], contact[k[2]], contact[k[3]]];
-            let count = inside.iter().filter(|&&b| b).count();
+            let inside = [r0[ci], r0[ci + 1], r1[ci + 1], r1[ci]];
+            let count = inside.iter().map(|&b| usize::from(b)).sum::<usize>();
             if count == 0 || count == 4 {
                 continue;
             }
+            let idx = |c: usize| (cj + CORNER[c].1) * ni + ci + CORNER[c].0;
+            let k = [idx(0), idx(1), idx(2), idx(3)];
             let p = k
                 .iter()
                 .zip(&inside)
