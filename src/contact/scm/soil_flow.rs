@@ -478,6 +478,9 @@ pub fn erode(
         (dx * dx + dy * dy - along * along).max(1e-24).sqrt()
     });
     let rises = runs.map(|run| tan_psi * run);
+    // (every entry is set for each row swept)
+    steep.clear();
+    steep.resize(ni, false);
     let mut moved_total = 0.0;
     let mut residual = 0.0_f64;
     let mut sweeps = 0;
@@ -496,8 +499,6 @@ pub fn erode(
             // test's own expression: |Δ| is the test's dh bit for bit), from the heights now;
             // a transfer at node li changes heights in columns li − 1 ..= li + 1, so the
             // marks of nodes up to li + 2 no longer hold and those are tested in full
-            steep.clear();
-            steep.resize(ni, false);
             {
                 let h0 = &heights[lj * ni..][..ni];
                 let exceeds = |a: f64, b: f64, rise: f64| (a - b).abs() - rise > 0.0;
@@ -535,6 +536,7 @@ pub fn erode(
                     for (s, w) in steep[..ni - 1].iter_mut().zip(h0.windows(2)) {
                         *s = exceeds(w[0], w[1], rises[0]);
                     }
+                    steep[ni - 1] = false;
                 }
             }
             let mut stale_to = 0;
