@@ -396,17 +396,21 @@ fn flex_soil(
     }
     // (segment, node, cos of the facet tilt, vertical velocity) of every node the rim covers
     o.flex_nodes.clear();
-    for (q, i, j) in o.win.nodes() {
-        let t = o.tri[q];
-        if t == NO_HIT {
-            continue;
+    // (by rows of the hit triangles: a node the rim does not cover costs one test)
+    let (ni, wi0, wj0) = (o.win.ni, o.win.i0, o.win.j0);
+    for (lj, row) in o.tri.chunks_exact(ni).enumerate() {
+        for (li, &t) in row.iter().enumerate() {
+            if t == NO_HIT {
+                continue;
+            }
+            let (q, i, j) = (lj * ni + li, wi0 + li as i64, wj0 + lj as i64);
+            let n_w = pose_wo.rotation * obj.normals[t as usize];
+            let cos = (-n_w.dot(n_base)).max(COS_75);
+            let x_w = Point3::from(rot_wb * Vector3::new(i as f64 * h, j as f64 * h, o.z[q]));
+            let v_n = kin.point_velocity(obj.body, &x_w).dot(n_base);
+            o.flex_nodes
+                .push((flex.triangle_segment[t as usize], q as u32, cos, v_n));
         }
-        let n_w = pose_wo.rotation * obj.normals[t as usize];
-        let cos = (-n_w.dot(n_base)).max(COS_75);
-        let x_w = Point3::from(rot_wb * Vector3::new(i as f64 * h, j as f64 * h, o.z[q]));
-        let v_n = kin.point_velocity(obj.body, &x_w).dot(n_base);
-        o.flex_nodes
-            .push((flex.triangle_segment[t as usize], q as u32, cos, v_n));
     }
     // by segment, then node: a counting sort (the nodes came in node order)
     o.flex_start.clear();
@@ -744,22 +748,27 @@ impl ContactModel for ScmContact {
             // the passes below visit only these
             o.cnodes.clear();
             let (mut xmin, mut xmax, mut ymin, mut ymax) = (i64::MAX, i64::MIN, i64::MAX, i64::MIN);
-            for (q, i, j) in o.win.nodes() {
-                if o.tri[q] == NO_HIT {
-                    continue;
-                }
-                let node = &o.nodes[q];
-                let phi = node.z_ref - o.z[q] - node.z_p;
-                o.phi[q] = phi;
-                if phi > 0.0 {
-                    o.contact[q] = true;
-                    o.cnodes.push((q, i, j));
-                    xmin = xmin.min(i);
-                    xmax = xmax.max(i);
-                    ymin = ymin.min(j);
-                    ymax = ymax.max(j);
-                    let z = (node.z_ref - o.z[q]).max(0.0);
-                    o.zn[q] = if n_exp == 1.0 { z } else { z.powf(n_exp) };
+            // (by rows of the hit triangles: a node the object does not cover costs one test)
+            let (ni, wi0, wj0) = (o.win.ni, o.win.i0, o.win.j0);
+            for (lj, row) in o.tri.chunks_exact(ni).enumerate() {
+                for (li, &t) in row.iter().enumerate() {
+                    if t == NO_HIT {
+                        continue;
+                    }
+                    let (q, i, j) = (lj * ni + li, wi0 + li as i64, wj0 + lj as i64);
+                    let node = &o.nodes[q];
+                    let phi = node.z_ref - o.z[q] - node.z_p;
+                    o.phi[q] = phi;
+                    if phi > 0.0 {
+                        o.contact[q] = true;
+                        o.cnodes.push((q, i, j));
+                        xmin = xmin.min(i);
+                        xmax = xmax.max(i);
+                        ymin = ymin.min(j);
+                        ymax = ymax.max(j);
+                        let z = (node.z_ref - o.z[q]).max(0.0);
+                        o.zn[q] = if n_exp == 1.0 { z } else { z.powf(n_exp) };
+                    }
                 }
             }
             let any = !o.cnodes.is_empty();
