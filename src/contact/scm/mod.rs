@@ -117,8 +117,9 @@ struct ObjScratch {
     win: Window,
     /// Committed soil over the window.
     nodes: Vec<Node>,
-    /// Proposed soil over the window.
+    /// Proposed soil over the window, valid where `staged` (elsewhere it is `nodes`).
     next: Vec<Node>,
+    staged: Vec<bool>,
     z: Vec<f64>,
     tri: Vec<u32>,
     contact: Vec<bool>,
@@ -148,6 +149,8 @@ struct ObjScratch {
     /// Per patch: Bekker stiffness k_c/b_eff + k_phi, and a sum (scratch).
     patch_k: Vec<f64>,
     patch_sum: Vec<f64>,
+    /// The bounding box of the contact nodes this step, in window offsets (empty: none).
+    cbox: Window,
     /// Contact nodes this step: (dense index, i, j), in dense order.
     cnodes: Vec<(usize, i64, i64)>,
     /// Mesh vertices posed in the base frame this step (those of the candidates), and the
@@ -283,15 +286,21 @@ impl ScmContact {
                 f64::INFINITY,
                 f64::NEG_INFINITY,
             );
+            // (the three per-vertex slices of one length: one bounds test per vertex)
+            let pass = o.pass;
+            let vert_pass = &mut o.vert_pass[..nv];
+            let verts_b = &mut o.verts_b[..nv];
+            let verts_o = &obj.mesh.vertices[..nv];
+            let tris = &obj.mesh.triangles[..];
             for &t in &o.candidates {
-                for &v in &obj.mesh.triangles[t as usize] {
+                for &v in &tris[t as usize] {
                     let v = v as usize;
-                    if o.vert_pass[v] == o.pass {
+                    if vert_pass[v] == pass {
                         continue;
                     }
-                    o.vert_pass[v] = o.pass;
-                    let p = pose_bo * obj.mesh.vertices[v];
-                    o.verts_b[v] = p;
+                    vert_pass[v] = pass;
+                    let p = pose_bo * verts_o[v];
+                    verts_b[v] = p;
                     xmin = xmin.min(p.x);
                     xmax = xmax.max(p.x);
                     ymin = ymin.min(p.y);
@@ -391,17 +400,21 @@ fn flex_soil(
     }
     // (segment, node, cos of the facet tilt, vertical velocity) of every node the rim covers
     o.flex_nodes.clear();
-    for (q, i, j) in o.win.nodes() {
-        let t = o.tri[q];
-        if t == NO_HIT {
-            continue;
+    // (by rows of the hit triangles: a node the rim does not cover costs one test)
+    let (ni, wi0, wj0) = (o.win.ni, o.win.i0, o.win.j0);
+    for (lj, row) in o.tri.chunks_exact(ni).enumerate() {
+        for (li, &t) in row.iter().enumerate() {
+            if t == NO_HIT {
+                continue;
+            }
+            let (q, i, j) = (lj * ni + li, wi0 + li as i64, wj0 + lj as i64);
+            let n_w = pose_wo.rotation * obj.normals[t as usize];
+            let cos = (-n_w.dot(n_base)).max(COS_75);
+            let x_w = Point3::from(rot_wb * Vector3::new(i as f64 * h, j as f64 * h, o.z[q]));
+            let v_n = kin.point_velocity(obj.body, &x_w).dot(n_base);
+            o.flex_nodes
+                .push((flex.triangle_segment[t as usize], q as u32, cos, v_n));
         }
-        let n_w = pose_wo.rotation * obj.normals[t as usize];
-        let cos = (-n_w.dot(n_base)).max(COS_75);
-        let x_w = Point3::from(rot_wb * Vector3::new(i as f64 * h, j as f64 * h, o.z[q]));
-        let v_n = kin.point_velocity(obj.body, &x_w).dot(n_base);
-        o.flex_nodes
-            .push((flex.triangle_segment[t as usize], q as u32, cos, v_n));
     }
     // by segment, then node: a counting sort (the nodes came in node order)
     o.flex_start.clear();
@@ -736,8 +749,11 @@ impl ContactModel for ScmContact {
             o.label.resize(n, u32::MAX);
             o.gamma.clear();
             o.gamma.resize(n, 1.0);
-            o.next.clear();
-            o.next.extend_from_slice(&o.nodes);
+            // the proposed soil is staged node by node (`staged`): a node the step changes is
+            // copied from `nodes` first; elsewhere `next` holds stale values and is not read
+            o.staged.clear();
+            o.staged.resize(n, false);
+            o.next.resize(n, Node::pristine(0.0));
             // sized, not cleared: φ is written wherever the object is seen and read only
             // there (contour), z^n and the flow inputs at every contact node and read only
             // at contact nodes (forces, soil flow)
@@ -783,21 +799,34 @@ impl ContactModel for ScmContact {
                     n_exp,
                 );
             }
-            let mut any = false;
-            for q in 0..n {
-                if o.tri[q] == NO_HIT {
-                    continue;
-                }
-                let node = &o.nodes[q];
-                let phi = node.z_ref - o.z[q] - node.z_p;
-                o.phi[q] = phi;
-                if phi > 0.0 {
-                    o.contact[q] = true;
-                    any = true;
-                    let z = (node.z_ref - o.z[q]).max(0.0);
-                    o.zn[q] = if n_exp == 1.0 { z } else { z.powf(n_exp) };
+            // the contact nodes (dense index, i, j) in dense order, and their bounding box:
+            // the passes below visit only these
+            o.cnodes.clear();
+            let (mut xmin, mut xmax, mut ymin, mut ymax) = (i64::MAX, i64::MIN, i64::MAX, i64::MIN);
+            // (by rows of the hit triangles: a node the object does not cover costs one test)
+            let (ni, wi0, wj0) = (o.win.ni, o.win.i0, o.win.j0);
+            for (lj, row) in o.tri.chunks_exact(ni).enumerate() {
+                for (li, &t) in row.iter().enumerate() {
+                    if t == NO_HIT {
+                        continue;
+                    }
+                    let (q, i, j) = (lj * ni + li, wi0 + li as i64, wj0 + lj as i64);
+                    let node = &o.nodes[q];
+                    let phi = node.z_ref - o.z[q] - node.z_p;
+                    o.phi[q] = phi;
+                    if phi > 0.0 {
+                        o.contact[q] = true;
+                        o.cnodes.push((q, i, j));
+                        xmin = xmin.min(i);
+                        xmax = xmax.max(i);
+                        ymin = ymin.min(j);
+                        ymax = ymax.max(j);
+                        let z = (node.z_ref - o.z[q]).max(0.0);
+                        o.zn[q] = if n_exp == 1.0 { z } else { z.powf(n_exp) };
+                    }
                 }
             }
+            let any = !o.cnodes.is_empty();
             // side walls (stage 6), before the contact test: a wheel just off its rut floor
             // still has the rut walls beside it
             if let (true, ObjectKind::Wheel(_), Some(width)) = (
@@ -828,32 +857,28 @@ impl ContactModel for ScmContact {
                 counters.side_wall_nodes += walls.loaded_nodes as u64;
                 counters.side_wall_dissipated_j += walls.dissipated_j;
             }
+            o.cbox = Window::default();
             if !any {
                 continue;
             }
             let np = patch::label(&o.win, &o.contact, &mut o.label, labels);
             o.patches.clear();
             o.patches.resize(np, Patch::default());
-            let (mut xmin, mut xmax, mut ymin, mut ymax) = (i64::MAX, i64::MIN, i64::MAX, i64::MIN);
-            // the contact nodes (dense index, i, j) in dense order: the passes below visit
-            // only these
-            o.cnodes.clear();
-            for (q, i, j) in o.win.nodes() {
-                let l = o.label[q];
-                if l != u32::MAX {
-                    o.cnodes.push((q, i, j));
-                    o.patches[l as usize].nodes += 1;
-                    xmin = xmin.min(i);
-                    xmax = xmax.max(i);
-                    ymin = ymin.min(j);
-                    ymax = ymax.max(j);
-                }
+            // (every contact node is labelled)
+            for &(q, _, _) in &o.cnodes {
+                o.patches[o.label[q] as usize].nodes += 1;
             }
             let bbox = Window {
                 i0: xmin,
                 j0: ymin,
                 ni: (xmax - xmin + 1) as usize,
                 nj: (ymax - ymin + 1) as usize,
+            };
+            // in window offsets, for the soil flow
+            o.cbox = Window {
+                i0: bbox.i0 - o.win.i0,
+                j0: bbox.j0 - o.win.j0,
+                ..bbox
             };
             patch::contour_lengths(
                 &o.win,
@@ -1141,7 +1166,9 @@ impl ContactModel for ScmContact {
                 } else {
                     h * h * soil.n * s.sigma / z.max(1e-6)
                 };
+                o.staged[q] = true;
                 let nn = &mut o.next[q];
+                *nn = node;
                 nn.z_p = s.z_p;
                 nn.sigma_y = s.sigma_y;
                 nn.loose = loose;
@@ -1208,7 +1235,9 @@ impl ContactModel for ScmContact {
                     let cos = (-n_w.dot(&n_base)).max(COS_75);
                     let tau = strength * (1.0 - (-j_new.norm() / shear_law.k).exp());
                     f.add(kin, &x_w, &(shear::direction(&j_new) * (tau * h * h / cos)));
+                    o.staged[q] = true;
                     let nn = &mut o.next[q];
+                    *nn = node;
                     nn.shear = [j_new.x, j_new.y, j_new.z];
                     nn.stamp = step;
                     counters.trapped_nodes += 1;
@@ -1269,7 +1298,7 @@ impl ContactModel for ScmContact {
                 continue;
             }
             let n = o.win.len();
-            o.dep.clear();
+            // zero (displace zeroes it itself)
             o.dep.resize(n, 0.0);
             if opts.soil_flow || excavation.is_some() {
                 soil_flow::displace(
@@ -1279,6 +1308,7 @@ impl ContactModel for ScmContact {
                     opts.soil_flow,
                     excavation,
                     &o.contact,
+                    &o.cbox,
                     opts.loose_deposits.then_some(&o.z[..]),
                     &o.nodes,
                     &mut o.next,
@@ -1287,12 +1317,16 @@ impl ContactModel for ScmContact {
                     &mut o.dep,
                     &mut self.flow,
                 );
+            } else {
+                o.dep.fill(0.0);
             }
             // one pass: a node's new state, then its deposit (nodes are distinct, so this is
             // the order of the two separate passes it replaces); max_ref is a maximum over
             // the same values
             for (q, i, j) in o.win.nodes() {
-                let changed = o.next[q] != o.nodes[q];
+                // a node not staged is unchanged (its proposed state is the committed one)
+                let staged = o.staged[q];
+                let changed = staged && o.next[q] != o.nodes[q];
                 let dep = o.dep[q];
                 if changed || dep != 0.0 {
                     let node = self.grid.node_mut(i, j);
@@ -1310,8 +1344,13 @@ impl ContactModel for ScmContact {
                         }
                     }
                 }
-                if o.next[q].z_ref > self.max_ref {
-                    self.max_ref = o.next[q].z_ref;
+                let z_ref = if staged {
+                    o.next[q].z_ref
+                } else {
+                    o.nodes[q].z_ref
+                };
+                if z_ref > self.max_ref {
+                    self.max_ref = z_ref;
                 }
             }
         }

@@ -208,8 +208,9 @@ fn spread_kernel(
 }
 
 /// Displacement, deposition and excavation of one object's window. `nodes` is the
-/// committed soil, `next` the proposed (its z_p already advanced; excavation lowers its
-/// z_ref here), `contact` the contact flags, `roof` the height of the object's underside
+/// committed soil, `next` the proposed, read and written at contact nodes only (these lie in
+/// `cbox`, window-local node offsets) (its z_p
+/// already advanced; excavation lowers its z_ref here), `contact` the contact flags, `roof` the height of the object's underside
 /// over each node (+∞ where it is not above; `None`: deposits are not held to it), `flow`
 /// the node velocities. Deposit heights
 /// (m, along the base normal) go to `dep`; `border` is scratch. With `flow_on` false the
@@ -228,6 +229,7 @@ pub fn displace(
     flow_on: bool,
     excavation: Option<f64>,
     contact: &[bool],
+    cbox: &Window,
     roof: Option<&[f64]>,
     nodes: &[Node],
     next: &mut [Node],
@@ -239,12 +241,22 @@ pub fn displace(
     for d in dep.iter_mut() {
         *d = 0.0;
     }
-    // border: nodes out of contact touching a contact node (8-neighbourhood)
+    // border: nodes out of contact touching a contact node (8-neighbourhood); the contact
+    // nodes lie in `cbox`, so the border within one node of it
     border.clear();
     let (ni, nj) = (win.ni, win.nj);
-    for lj in 0..nj {
+    let (ci0, cj0) = (cbox.i0 as usize, cbox.j0 as usize);
+    let (ci1, cj1) = (ci0 + cbox.ni, cj0 + cbox.nj);
+    let (ri0, ri1) = (ci0.saturating_sub(1), (ci1 + 1).min(ni));
+    // (no contact node: no border either)
+    let (rj0, rj1) = if cbox.is_empty() {
+        (0, 0)
+    } else {
+        (cj0.saturating_sub(1), (cj1 + 1).min(nj))
+    };
+    for lj in rj0..rj1 {
         let (b0, b1) = (lj.saturating_sub(1), (lj + 1).min(nj - 1));
-        for li in 0..ni {
+        for li in ri0..ri1 {
             let k = lj * ni + li;
             if contact[k] {
                 continue;
@@ -263,7 +275,7 @@ pub fn displace(
     border.exc.clear();
     border.exc.resize(border.node.len(), 0.0);
     let (mut displaced, mut compacted, mut deposited) = (0.0, 0.0, 0.0);
-    for k in 0..win.len() {
+    for k in (cj0..cj1).flat_map(|lj| (ci0..ci1).map(move |li| lj * ni + li)) {
         if !contact[k] {
             continue;
         }
@@ -317,7 +329,8 @@ pub fn displace(
     // into the window, each border node's deposit up to the room under the object
     let mut roofed = 0.0;
     for ((&b, &d), &e) in border.node.iter().zip(&border.dep).zip(&border.exc) {
-        let room = roof.map_or(f64::INFINITY, |r| (r[b] - next[b].surface() - e).max(0.0));
+        // (a border node is out of contact: the step left its surface as committed)
+        let room = roof.map_or(f64::INFINITY, |r| (r[b] - nodes[b].surface() - e).max(0.0));
         let fits = d.min(room);
         roofed += (d - fits) * h * h;
         dep[b] += fits + e;
@@ -345,19 +358,27 @@ fn take_loose(n: &mut Node, t: f64) {
 #[derive(Debug, Clone, Default)]
 pub struct ErosionScratch {
     nodes: Vec<Node>,
-    /// [`HELD`] and [`MATERIAL`] bits: the pair test reads these bytes, not the nodes.
+    /// [`HELD`], [`MATERIAL`] and [`MOVED`] bits: the pair test reads these bytes, not the
+    /// nodes.
     flags: Vec<u8>,
     /// The surface height against gravity of each node, kept equal to its formula from the
     /// node (recomputed at every transfer).
     heights: Vec<f64>,
-    /// The object's underside over each node (along the base normal; +∞ where none).
+    /// The object's underside over each node (along the base normal; +∞ where none); empty
+    /// without an object.
     roofs: Vec<f64>,
+    /// Per row: may it hold material (see [`erode`]).
+    rows: Vec<bool>,
+    /// Per node of the row being swept: has it a pair steeper than tan ψ.
+    steep: Vec<bool>,
 }
 
 /// Flag: an object holds the node this step (it takes part in no pair).
 const HELD: u8 = 1;
 /// Flag: the node holds soil that may slide (above z0, or loose with `scm.loose_deposits`).
 const MATERIAL: u8 = 2;
+/// Flag: a transfer changed the node (it is written back).
+const MOVED: u8 = 4;
 
 /// Erosion over a rectangle of nodes (read from and written back to the grid). Nodes held
 /// by an object this step (stamped `step`) take part in no pair. `up_b` is the world up
@@ -385,38 +406,67 @@ pub fn erode(
         flags,
         heights,
         roofs,
+        rows,
+        steep,
     } = scratch;
     grid.read_window(win.i0, win.j0, win.ni, win.nj, scratch);
+    // the roofs only with an object to hold the soil under (else +∞ everywhere: read as such)
     roofs.clear();
-    for lj in 0..win.nj {
-        for li in 0..win.ni {
-            let (i, j) = (win.i0 + li as i64, win.j0 + lj as i64);
-            roofs.push(match roof {
-                Some((w, z)) if w.contains(i, j) => z[w.index(i, j)],
-                _ => f64::INFINITY,
-            });
+    if let Some((w, z)) = roof {
+        for lj in 0..win.nj {
+            for li in 0..win.ni {
+                let (i, j) = (win.i0 + li as i64, win.j0 + lj as i64);
+                roofs.push(if w.contains(i, j) {
+                    z[w.index(i, j)]
+                } else {
+                    f64::INFINITY
+                });
+            }
         }
     }
+    let roof_at = |roofs: &[f64], k: usize| {
+        if roof.is_some() {
+            roofs[k]
+        } else {
+            f64::INFINITY
+        }
+    };
     // what may slide: loose soil (`scm.loose_deposits`), else anything above z0
     let movable = |n: &Node| if loose_only { n.loose } else { n.z_ref - n.z0 };
     let has_material = |n: &Node| if movable(n) > 0.0 { MATERIAL } else { 0 };
-    flags.clear();
-    flags.extend(
-        scratch
-            .iter()
-            .map(|n| has_material(n) | if n.stamp == step { HELD } else { 0 }),
-    );
     let (ni, nj) = (win.ni, win.nj);
     // height against gravity of the surface of local node (li, lj)
     let height = |n: &Node, li: usize, lj: usize| {
         let (x, y) = (li as f64 * h, lj as f64 * h);
         x * up_b[0] + y * up_b[1] + (n.z_ref - n.z_p) * up_b[2]
     };
+    // the flags and heights in one pass; `rows[lj]`: may row lj hold material (set when any
+    // of its nodes has held some during this call: a superset, so that a pair of rows
+    // without any is skipped whole, as its pairs would all be)
+    let n = ni * nj;
+    flags.clear();
+    flags.resize(n, 0);
     heights.clear();
-    for lj in 0..nj {
-        for li in 0..ni {
-            heights.push(height(&scratch[lj * ni + li], li, lj));
+    heights.resize(n, 0.0);
+    rows.clear();
+    rows.resize(nj, false);
+    let lines = scratch
+        .chunks_exact(ni)
+        .zip(flags.chunks_exact_mut(ni))
+        .zip(heights.chunks_exact_mut(ni));
+    for (lj, ((nodes, fl), hs)) in lines.enumerate() {
+        let mut any = 0;
+        for (li, ((n, f), hgt)) in nodes
+            .iter()
+            .zip(fl.iter_mut())
+            .zip(hs.iter_mut())
+            .enumerate()
+        {
+            *f = has_material(n) | if n.stamp == step { HELD } else { 0 };
+            any |= *f;
+            *hgt = height(n, li, lj);
         }
+        rows[lj] = any & MATERIAL != 0;
     }
     // neighbour offsets: east, north, north-east, north-west
     let pairs: [(i64, i64); 4] = [(1, 0), (0, 1), (1, 1), (-1, 1)];
@@ -428,6 +478,9 @@ pub fn erode(
         (dx * dx + dy * dy - along * along).max(1e-24).sqrt()
     });
     let rises = runs.map(|run| tan_psi * run);
+    // (every entry is set for each row swept)
+    steep.clear();
+    steep.resize(ni, false);
     let mut moved_total = 0.0;
     let mut residual = 0.0_f64;
     let mut sweeps = 0;
@@ -436,65 +489,153 @@ pub fn erode(
         residual = 0.0_f64;
         let mut moved = 0.0;
         for lj in 0..nj {
+            // every pair of a node in row lj lies in rows lj and lj + 1: with no material in
+            // either, none moves anything (and nothing else changes)
+            let next_row = lj + 1 < nj;
+            if !(rows[lj] || (next_row && rows[lj + 1])) {
+                continue;
+            }
+            // which nodes of the row have a pair steeper than tan ψ (excess > 0, the pair
+            // test's own expression: |Δ| is the test's dh bit for bit), from the heights now;
+            // a transfer at node li changes heights in columns li − 1 ..= li + 1, so the
+            // marks of nodes up to li + 2 no longer hold and those are tested in full
+            {
+                let h0 = &heights[lj * ni..][..ni];
+                let exceeds = |a: f64, b: f64, rise: f64| (a - b).abs() - rise > 0.0;
+                if next_row {
+                    let h1 = &heights[(lj + 1) * ni..][..ni];
+                    // the interior nodes in one pass (all four partners inside), then the ends
+                    if ni >= 3 {
+                        let inner = steep[1..ni - 1]
+                            .iter_mut()
+                            .zip(&h0[1..ni - 1])
+                            .zip(&h0[2..])
+                            .zip(&h1[1..ni - 1])
+                            .zip(&h1[2..])
+                            .zip(&h1[..ni - 2]);
+                        for (((((s, &a), &e), &n), &ne), &nw) in inner {
+                            *s = exceeds(a, e, rises[0])
+                                | exceeds(a, n, rises[1])
+                                | exceeds(a, ne, rises[2])
+                                | exceeds(a, nw, rises[3]);
+                        }
+                    }
+                    for li in [0, ni - 1] {
+                        let a = h0[li];
+                        let mut st = exceeds(a, h1[li], rises[1]);
+                        if li + 1 < ni {
+                            st |=
+                                exceeds(a, h0[li + 1], rises[0]) | exceeds(a, h1[li + 1], rises[2]);
+                        }
+                        if li > 0 {
+                            st |= exceeds(a, h1[li - 1], rises[3]);
+                        }
+                        steep[li] = st;
+                    }
+                } else {
+                    for (s, w) in steep[..ni - 1].iter_mut().zip(h0.windows(2)) {
+                        *s = exceeds(w[0], w[1], rises[0]);
+                    }
+                    steep[ni - 1] = false;
+                }
+            }
+            let mut stale_to = 0;
             for li in 0..ni {
                 let k = lj * ni + li;
                 // a node held by an object this step takes part in no pair
                 if flags[k] & HELD != 0 {
                     continue;
                 }
-                for ((&(di, dj), &run), &rise) in pairs.iter().zip(&runs).zip(&rises) {
-                    let (a, b) = (li as i64 + di, lj + dj as usize);
-                    if a < 0 || b >= nj || a >= ni as i64 {
-                        continue;
+                // no pair steeper than tan ψ (and no transfer since that was found): every
+                // pair below would be passed over
+                if !steep[li] && li >= stale_to {
+                    continue;
+                }
+                // no material at the node nor at any of its pair partners (read now: the
+                // transfers so far are in): every pair below would be passed over
+                let mut near = flags[k];
+                if li + 1 < ni {
+                    near |= flags[k + 1];
+                }
+                if next_row {
+                    near |= flags[k + ni];
+                    if li + 1 < ni {
+                        near |= flags[k + ni + 1];
                     }
-                    let a = a as usize;
-                    let m = b * ni + a;
-                    // only material above z0 moves: a pair with none on either side is settled
-                    if (flags[k] | flags[m]) & MATERIAL == 0 || flags[m] & HELD != 0 {
-                        continue;
+                    if li > 0 {
+                        near |= flags[k + ni - 1];
                     }
-                    let (hk, hm) = (heights[k], heights[m]);
-                    let (up, lo, dh) = if hk >= hm {
-                        (k, m, hk - hm)
-                    } else {
-                        (m, k, hm - hk)
-                    };
-                    let excess = dh - rise;
-                    if excess <= 0.0 {
-                        continue;
+                }
+                if near & MATERIAL == 0 {
+                    continue;
+                }
+                // the pairs east, north, north-east, north-west in that order, each only
+                // where its partner lies inside
+                macro_rules! pair {
+                    ($a:expr, $b:expr, $p:expr) => {{
+                        let (a, b, run, rise): (usize, usize, f64, f64) =
+                            ($a, $b, runs[$p], rises[$p]);
+                        let m = b * ni + a;
+                        // only material above z0 moves: a pair with none on either side is
+                        // settled
+                        if (flags[k] | flags[m]) & MATERIAL != 0 && flags[m] & HELD == 0 {
+                            let (hk, hm) = (heights[k], heights[m]);
+                            let (up, lo, dh) = if hk >= hm {
+                                (k, m, hk - hm)
+                            } else {
+                                (m, k, hm - hk)
+                            };
+                            let excess = dh - rise;
+                            let material = movable(&scratch[up]);
+                            if excess > 0.0 && material > 0.0 {
+                                // moving half the excess levels the pair; never more than the
+                                // material above z0 (a pair whose upper node gives all it holds
+                                // is settled: it counts no residual)
+                                let level = 0.5 * excess / up_b[2].max(1e-6);
+                                let room = (roof_at(roofs, lo) - scratch[lo].surface()).max(0.0);
+                                if level < material && level < room {
+                                    residual = residual.max(excess / run);
+                                }
+                                let t = level.min(material).min(room);
+                                if t > 0.0 {
+                                    scratch[up].z_ref -= t;
+                                    scratch[lo].z_ref += t;
+                                    if loose_only {
+                                        take_loose(&mut scratch[up], t);
+                                        scratch[lo].loose += t;
+                                    }
+                                    let keep = HELD | MOVED;
+                                    flags[up] =
+                                        (flags[up] & keep) | has_material(&scratch[up]) | MOVED;
+                                    flags[lo] =
+                                        (flags[lo] & keep) | has_material(&scratch[lo]) | MOVED;
+                                    let ((ui, uj), (wi, wj)) = if up == k {
+                                        ((li, lj), (a, b))
+                                    } else {
+                                        ((a, b), (li, lj))
+                                    };
+                                    rows[uj] = true;
+                                    rows[wj] = true;
+                                    heights[up] = height(&scratch[up], ui, uj);
+                                    heights[lo] = height(&scratch[lo], wi, wj);
+                                    stale_to = li + 3;
+                                    moved += t * h * h;
+                                }
+                            }
+                        }
+                    }};
+                }
+                if li + 1 < ni {
+                    pair!(li + 1, lj, 0);
+                }
+                if next_row {
+                    pair!(li, lj + 1, 1);
+                    if li + 1 < ni {
+                        pair!(li + 1, lj + 1, 2);
                     }
-                    let material = movable(&scratch[up]);
-                    if material <= 0.0 {
-                        continue;
+                    if li > 0 {
+                        pair!(li - 1, lj + 1, 3);
                     }
-                    // moving half the excess levels the pair; never more than the material
-                    // above z0 (a pair whose upper node gives all it holds is settled: it
-                    // counts no residual)
-                    let level = 0.5 * excess / up_b[2].max(1e-6);
-                    let room = (roofs[lo] - scratch[lo].surface()).max(0.0);
-                    if level < material && level < room {
-                        residual = residual.max(excess / run);
-                    }
-                    let t = level.min(material).min(room);
-                    if t <= 0.0 {
-                        continue;
-                    }
-                    scratch[up].z_ref -= t;
-                    scratch[lo].z_ref += t;
-                    if loose_only {
-                        take_loose(&mut scratch[up], t);
-                        scratch[lo].loose += t;
-                    }
-                    flags[up] = (flags[up] & HELD) | has_material(&scratch[up]);
-                    flags[lo] = (flags[lo] & HELD) | has_material(&scratch[lo]);
-                    let ((ui, uj), (wi, wj)) = if up == k {
-                        ((li, lj), (a, b))
-                    } else {
-                        ((a, b), (li, lj))
-                    };
-                    heights[up] = height(&scratch[up], ui, uj);
-                    heights[lo] = height(&scratch[lo], wi, wj);
-                    moved += t * h * h;
                 }
             }
         }
@@ -512,6 +653,7 @@ pub fn erode(
     c.erosion_residual = c.erosion_residual.max(residual);
     c.eroded += moved_total;
     if moved_total > 0.0 {
-        grid.write_window(win.i0, win.j0, win.ni, win.nj, scratch);
+        // the nodes a transfer changed (the others are as read)
+        grid.write_window_marked(win.i0, win.j0, win.ni, win.nj, scratch, flags, MOVED);
     }
 }
