@@ -440,12 +440,11 @@ fn check_gain_band(soil: &str, cohesion: f64, held: &[f64]) {
 }
 
 /// mss-d (c = 13.4 Pa, φ = 32°) holds the band at s = 0.5 and 0.7, not yet at 0.9. Measured
-/// (δ = 21.3°, W = the rig's weight): gains +0.15 and +0.13 at s = 0.5 and 0.7 against
-/// tan φ − tan δ = 0.235. At s = 0.9 the grousered wheel digs in (61 mm against the smooth
-/// wheel's 19 mm: it excavates faster than it compacts) and loses 0.2 W, while the smooth
-/// wheel pulls DP/W 0.52, above tan δ = 0.39: soil the slipping rim deposits under its rear
-/// half is recompressed as stiff as the rut under it and pushes the rim forward (the open
-/// soil-flow artefact; `scm.loose_deposits` ends it but is not the default yet).
+/// (δ = 21.3°, W = the rig's weight): gains +0.14 and +0.10 at s = 0.5 and 0.7 against
+/// tan φ − tan δ = 0.234; the smooth wheel pulls DP/W 0.26–0.28, below tan δ = 0.39. At
+/// s = 0.9 the grousered wheel digs in (99 mm against the smooth wheel's 26 mm: it excavates
+/// and its flanks, held to the passive pressure, lose their grip on the hole's walls) and
+/// loses 0.14 W: open (issue 7).
 #[test]
 fn grousers_raise_drawbar_pull_on_mss_d_within_the_stated_band() {
     check_gain_band("mss-d", 13.4, &[0.9]);
@@ -454,28 +453,28 @@ fn grousers_raise_drawbar_pull_on_mss_d_within_the_stated_band() {
 /// The runaway of a grousered wheel slipping at 90 % on mss-d, and what ends it
 /// (`scm.passive_faces`, on by default). Without it the grousers dig a hole whose walls the
 /// Bekker law holds at the column's strength at that depth (100–200 kPa on a grouser's
-/// face), and the wheel pulls DP/W = 2.03 (421 N, 117 N·m; measured), far above
-/// tan φ + c A / W = 0.63, its load swinging between 30 and 430 N. With the face held to the
-/// passive earth pressure of the soil it pushes: measured 103 N (DP/W 0.50, 25 N·m), below
-/// the Coulomb limit tan φ + c A / W plus the passive resistance of the grouser faces
-/// (Rankine with the wheel's ground pressure as surcharge, bounded here by 0.2 W). With the
-/// deposits loose as well (`scm.loose_deposits`, off by default) 51 N, below T / r_tip. DP
-/// is not bounded by T / r_tip in general: the default run pulls 103 N against 96.5 N, its
-/// normal resultant lying behind the axle of a wheel that digs in at the rear.
+/// face), and the wheel pulls DP/W = 1.53 (317 N, 95 N·m; measured), far above
+/// tan φ + c A / W = 0.63. With the face held to the passive earth pressure of the soil it
+/// pushes (the default, loose deposits on): 51 N (DP/W 0.25, 24 N·m), below T / r_tip and
+/// below the Coulomb limit tan φ + c A / W plus the passive resistance of the grouser faces
+/// (Rankine with the wheel's ground pressure as surcharge, bounded here by 0.2 W); the
+/// wheel digs in (slip-sinkage, 103 mm) rather than running away. With the loose deposits
+/// off, 103 N (DP/W 0.50): DP is not bounded by T / r_tip in general (96.5 N there; the
+/// normal resultant lies behind the axle of a wheel that digs in at the rear).
 #[test]
 fn a_grousered_wheel_slipping_at_90_percent_is_held_to_coulomb_by_the_passive_faces() {
     let h = grouser_grid(1.0);
     let run = |scm: &str| drawbar_with("mss-d", 0.9, true, Some(h), None, scm);
-    let ((off, on), loose) = rayon::join(
+    let ((off, on), firm) = rayon::join(
         || rayon::join(|| run("[scm]\npassive_faces = false\n"), || run("")),
-        || run("[scm]\nloose_deposits = true\n"),
+        || run("[scm]\nloose_deposits = false\n"),
     );
     let r_tip = 0.26;
     let coulomb = 32f64.to_radians().tan() + 0.2;
     for (name, r) in [
         ("passive faces off", &off),
-        ("default (passive faces)", &on),
-        ("passive faces and loose deposits", &loose),
+        ("default (passive faces, loose deposits)", &on),
+        ("loose deposits off", &firm),
     ] {
         eprintln!(
             "mss-d s = 0.9, grousered, {name}: DP {:.2} N (DP/W {:.4}), torque {:.2} N·m, \
@@ -487,7 +486,7 @@ fn a_grousered_wheel_slipping_at_90_percent_is_held_to_coulomb_by_the_passive_fa
             r.sinkage * 1e3
         );
     }
-    for (name, r) in [("default", &on), ("loose deposits", &loose)] {
+    for (name, r) in [("default", &on), ("loose deposits off", &firm)] {
         assert!(
             r.dp / r.load < coulomb,
             "{name}: DP/W {:.4} exceeds tan φ + 0.2 = {coulomb:.4}",
@@ -500,14 +499,15 @@ fn a_grousered_wheel_slipping_at_90_percent_is_held_to_coulomb_by_the_passive_fa
         );
     }
     assert!(
-        loose.dp < loose.torque / r_tip,
-        "loose deposits: DP {:.2} N exceeds T / r_tip = {:.2} N",
-        loose.dp,
-        loose.torque / r_tip
+        on.dp < on.torque / r_tip,
+        "default: DP {:.2} N exceeds T / r_tip = {:.2} N",
+        on.dp,
+        on.torque / r_tip
     );
 }
 
-/// dry-sand (c = 1.04 kPa, φ = 28°) holds the band at all three slips.
+/// dry-sand (c = 1.04 kPa, φ = 28°) holds the band at all three slips (measured gains
+/// +0.25, +0.21, +0.26 at s = 0.5, 0.7, 0.9; the grousered wheel sinks 53, 83, 212 mm).
 #[test]
 fn grousers_raise_drawbar_pull_on_dry_sand_within_the_stated_band() {
     check_gain_band("dry-sand", 1.04e3, &[]);
@@ -534,9 +534,10 @@ fn grouser_grid(factor: f64) -> f64 {
 }
 
 /// Issue 7: under 5 % when the grid is refined once. Measured (s = 0.7, the default window
-/// of 8 pitches): mss-d 148.8 N at the normal 7.14 mm, 146.9 N at the fine 3.85 mm; dry-sand
-/// 144.6 N at both 7.9 and 3.85 mm. Before the normal grid kept clear of the grouser pitch it
-/// was 7.9 mm, p/h = 12.9, and mss-d pulled 155–157 N there (5.3–7 % above the fine grid).
+/// of 8 pitches, loose deposits and passive faces on): mss-d 86.4 N at the normal 7.14 mm,
+/// 84.4 N at the fine 3.85 mm; dry-sand 99.3 and 99.1 N. Before the normal grid kept clear
+/// of the grouser pitch it was 7.9 mm, p/h = 12.9, and mss-d pulled 5.3–7 % above the fine
+/// grid there (old soil flow).
 const GRID_TOLERANCE: f64 = 0.05;
 
 #[test]
