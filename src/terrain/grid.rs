@@ -330,32 +330,7 @@ impl SoilGrid {
             "write_window: {} nodes for a {ni} × {nj} window",
             nodes.len()
         );
-        for (dj, row) in nodes.chunks_exact(ni.max(1)).take(nj).enumerate() {
-            let j = j0 + dj as i64;
-            let mut k = 0usize;
-            while k < ni {
-                let i = i0 + k as i64;
-                let (key, local) = split(i, j);
-                let len = (TILE_SIZE - (i & TILE_MASK) as usize).min(ni - k);
-                let seg = &row[k..k + len];
-                let slot = match self.find_cached(key) {
-                    Some(slot) => Some(slot),
-                    None => {
-                        let touched = seg.iter().enumerate().any(|(m, n)| {
-                            !n.is_pristine_over(base_z0(&self.base, self.spacing, i + m as i64, j))
-                        });
-                        touched.then(|| self.allocate(key))
-                    }
-                };
-                if let Some(slot) = slot {
-                    let dst = &mut self.slots[slot].nodes[local..local + len];
-                    for (d, s) in dst.iter_mut().zip(seg) {
-                        *d = Node { z0: d.z0, ..*s };
-                    }
-                }
-                k += len;
-            }
-        }
+        self.write_kept(i0, j0, ni, nj, nodes, |_| true);
     }
 
     /// [`SoilGrid::write_window`] of the nodes marked by `bit` in `marks` (laid out as
@@ -382,26 +357,39 @@ impl SoilGrid {
             nodes.len(),
             marks.len()
         );
-        let rows = nodes
-            .chunks_exact(ni.max(1))
-            .zip(marks.chunks_exact(ni.max(1)));
-        for (dj, (row, mrow)) in rows.take(nj).enumerate() {
+        self.write_kept(i0, j0, ni, nj, nodes, |q| marks[q] & bit != 0);
+    }
+
+    /// Store the window nodes (row-major, `ni` per row) whose index `keep` accepts, tile
+    /// segment by tile segment: a segment with no kept node is skipped, and a tile is
+    /// allocated only for a segment with a kept node that differs from pristine.
+    fn write_kept(
+        &mut self,
+        i0: i64,
+        j0: i64,
+        ni: usize,
+        nj: usize,
+        nodes: &[Node],
+        keep: impl Fn(usize) -> bool,
+    ) {
+        for (dj, row) in nodes.chunks_exact(ni.max(1)).take(nj).enumerate() {
             let j = j0 + dj as i64;
             let mut k = 0usize;
             while k < ni {
                 let i = i0 + k as i64;
                 let (key, local) = split(i, j);
                 let len = (TILE_SIZE - (i & TILE_MASK) as usize).min(ni - k);
-                let (seg, mseg) = (&row[k..k + len], &mrow[k..k + len]);
+                let seg = &row[k..k + len];
+                let q0 = dj * ni + k;
                 k += len;
-                if mseg.iter().all(|&m| m & bit == 0) {
+                if !(0..len).any(|m| keep(q0 + m)) {
                     continue;
                 }
                 let slot = match self.find_cached(key) {
                     Some(slot) => Some(slot),
                     None => {
-                        let touched = seg.iter().zip(mseg).enumerate().any(|(m, (n, &mk))| {
-                            mk & bit != 0
+                        let touched = seg.iter().enumerate().any(|(m, n)| {
+                            keep(q0 + m)
                                 && !n.is_pristine_over(base_z0(
                                     &self.base,
                                     self.spacing,
@@ -414,8 +402,8 @@ impl SoilGrid {
                 };
                 if let Some(slot) = slot {
                     let dst = &mut self.slots[slot].nodes[local..local + len];
-                    for ((d, s), &mk) in dst.iter_mut().zip(seg).zip(mseg) {
-                        if mk & bit != 0 {
+                    for (m, (d, s)) in dst.iter_mut().zip(seg).enumerate() {
+                        if keep(q0 + m) {
                             *d = Node { z0: d.z0, ..*s };
                         }
                     }

@@ -400,21 +400,13 @@ fn flex_soil(
     }
     // (segment, node, cos of the facet tilt, vertical velocity) of every node the rim covers
     o.flex_nodes.clear();
-    // (by rows of the hit triangles: a node the rim does not cover costs one test)
-    let (ni, wi0, wj0) = (o.win.ni, o.win.i0, o.win.j0);
-    for (lj, row) in o.tri.chunks_exact(ni).enumerate() {
-        for (li, &t) in row.iter().enumerate() {
-            if t == NO_HIT {
-                continue;
-            }
-            let (q, i, j) = (lj * ni + li, wi0 + li as i64, wj0 + lj as i64);
-            let n_w = pose_wo.rotation * obj.normals[t as usize];
-            let cos = (-n_w.dot(n_base)).max(COS_75);
-            let x_w = Point3::from(rot_wb * Vector3::new(i as f64 * h, j as f64 * h, o.z[q]));
-            let v_n = kin.point_velocity(obj.body, &x_w).dot(n_base);
-            o.flex_nodes
-                .push((flex.triangle_segment[t as usize], q as u32, cos, v_n));
-        }
+    for (q, i, j, t) in hit_nodes(&o.win, &o.tri) {
+        let n_w = pose_wo.rotation * obj.normals[t as usize];
+        let cos = (-n_w.dot(n_base)).max(COS_75);
+        let x_w = Point3::from(rot_wb * Vector3::new(i as f64 * h, j as f64 * h, o.z[q]));
+        let v_n = kin.point_velocity(obj.body, &x_w).dot(n_base);
+        o.flex_nodes
+            .push((flex.triangle_segment[t as usize], q as u32, cos, v_n));
     }
     // by segment, then node: a counting sort (the nodes came in node order)
     o.flex_start.clear();
@@ -525,6 +517,21 @@ fn flex_soil(
     let theta = down_o.x.atan2(-down_o.z).rem_euclid(std::f64::consts::TAU);
     let seg = ((theta / (std::f64::consts::TAU / s as f64)) as usize).min(s - 1);
     o.flex_delta[seg]
+}
+
+/// The nodes an object's rays hit — (dense index, i, j, hit triangle), in dense order —
+/// walked by rows of the hit buffer, so a node the object does not cover costs one test.
+fn hit_nodes<'a>(
+    win: &Window,
+    tri: &'a [u32],
+) -> impl Iterator<Item = (usize, i64, i64, u32)> + 'a {
+    let (ni, i0, j0) = (win.ni, win.i0, win.j0);
+    tri.chunks_exact(ni).enumerate().flat_map(move |(lj, row)| {
+        row.iter()
+            .enumerate()
+            .filter(|&(_, &t)| t != NO_HIT)
+            .map(move |(li, &t)| (lj * ni + li, i0 + li as i64, j0 + lj as i64, t))
+    })
 }
 
 /// cos 45°: a facet steeper than this is a face that pushes the soil beside it, not one
@@ -803,27 +810,19 @@ impl ContactModel for ScmContact {
             // the passes below visit only these
             o.cnodes.clear();
             let (mut xmin, mut xmax, mut ymin, mut ymax) = (i64::MAX, i64::MIN, i64::MAX, i64::MIN);
-            // (by rows of the hit triangles: a node the object does not cover costs one test)
-            let (ni, wi0, wj0) = (o.win.ni, o.win.i0, o.win.j0);
-            for (lj, row) in o.tri.chunks_exact(ni).enumerate() {
-                for (li, &t) in row.iter().enumerate() {
-                    if t == NO_HIT {
-                        continue;
-                    }
-                    let (q, i, j) = (lj * ni + li, wi0 + li as i64, wj0 + lj as i64);
-                    let node = &o.nodes[q];
-                    let phi = node.z_ref - o.z[q] - node.z_p;
-                    o.phi[q] = phi;
-                    if phi > 0.0 {
-                        o.contact[q] = true;
-                        o.cnodes.push((q, i, j));
-                        xmin = xmin.min(i);
-                        xmax = xmax.max(i);
-                        ymin = ymin.min(j);
-                        ymax = ymax.max(j);
-                        let z = (node.z_ref - o.z[q]).max(0.0);
-                        o.zn[q] = if n_exp == 1.0 { z } else { z.powf(n_exp) };
-                    }
+            for (q, i, j, _) in hit_nodes(&o.win, &o.tri) {
+                let node = &o.nodes[q];
+                let phi = node.z_ref - o.z[q] - node.z_p;
+                o.phi[q] = phi;
+                if phi > 0.0 {
+                    o.contact[q] = true;
+                    o.cnodes.push((q, i, j));
+                    xmin = xmin.min(i);
+                    xmax = xmax.max(i);
+                    ymin = ymin.min(j);
+                    ymax = ymax.max(j);
+                    let z = (node.z_ref - o.z[q]).max(0.0);
+                    o.zn[q] = if n_exp == 1.0 { z } else { z.powf(n_exp) };
                 }
             }
             let any = !o.cnodes.is_empty();
