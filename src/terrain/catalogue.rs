@@ -9,6 +9,7 @@
 //! - `unloading_stiffness = Derived` (DESIGN.md §6.5); `"inf"` gives the seed's plastic law.
 //! - `damping = 2e4 Pa·s/m`: ASSUMED, the Chrono SCM single-wheel benchmark's `damping_R`;
 //!   numerical damping of the elastic branch, not a soil measurement.
+//! - `shear_damping = 0.01 s`: ASSUMED, see [`crate::terrain::soil::DEFAULT_SHEAR_DAMPING`].
 //! - `excavation_coefficient = 0.2`: calibrated on the single-wheel bed (see
 //!   [`crate::terrain::Soil::excavation_coefficient`]), the same for every soil.
 //! - `slip_sinkage_n1`: ASSUMED. Ding et al. (2011, J. Terramechanics 48(1) 27–45) fit
@@ -25,8 +26,8 @@
 use std::borrow::Cow;
 
 use super::soil::{
-    DEFAULT_DAMPING as DAMPING, DEFAULT_EXCAVATION_COEFFICIENT as EXCAVATION, Soil,
-    UnloadingStiffness,
+    DEFAULT_DAMPING as DAMPING, DEFAULT_EXCAVATION_COEFFICIENT as EXCAVATION,
+    DEFAULT_SHEAR_DAMPING as SHEAR_DAMPING, Soil, UnloadingStiffness,
 };
 
 /// Reference pressure (Pa) and sinkage ratio at s = 0.6 behind the catalogue's `slip_sinkage_n1`
@@ -61,6 +62,7 @@ static CATALOGUE: [Soil; 4] = [
         interface_adhesion: 13.4,      // = c (DESIGN.md §6.6)
         unloading_stiffness: UnloadingStiffness::Derived,
         damping: DAMPING,
+        shear_damping: SHEAR_DAMPING,
         // ASSUMED: the seed gives no plate sizes. 2–30 cm covers bevameter plates and the
         // ExoMars breadboard wheel width; the lower end is above 1.5 |k_c|/k_phi = 5.2 mm.
         plate_width_range: [0.02, 0.30],
@@ -88,6 +90,7 @@ static CATALOGUE: [Soil; 4] = [
         interface_adhesion: 170.0,     // = c (DESIGN.md §6.6)
         unloading_stiffness: UnloadingStiffness::Derived,
         damping: DAMPING,
+        shear_damping: SHEAR_DAMPING,
         // ASSUMED: a set meant for vehicle wheels and tracks; 5–50 cm.
         plate_width_range: [0.05, 0.50],
         // The set describes the lunar surface (inferred from lunar observations, not a 1 g
@@ -119,6 +122,7 @@ static CATALOGUE: [Soil; 4] = [
         interface_adhesion: 1.04e3,    // = c (DESIGN.md §6.6)
         unloading_stiffness: UnloadingStiffness::Derived,
         damping: DAMPING,
+        shear_damping: SHEAR_DAMPING,
         // ASSUMED: LLL bevameter plates, 5–30 cm.
         plate_width_range: [0.05, 0.30],
         measured_gravity: 9.81, // Earth laboratory
@@ -150,6 +154,7 @@ static CATALOGUE: [Soil; 4] = [
         interface_adhesion: 1587.0,    // = c (DESIGN.md §6.6)
         unloading_stiffness: UnloadingStiffness::Derived,
         damping: DAMPING,
+        shear_damping: SHEAR_DAMPING,
         // Calibrated for wide wheels: the stiffness is negative below |k_c|/k_phi = 67.6 mm
         // and DESIGN.md §6.3 keeps b ≥ 1.5 |k_c|/k_phi = 101 mm. ASSUMED 0.15–0.40 m, around
         // VIPER-class wheel widths (about 0.3 m).

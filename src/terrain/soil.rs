@@ -30,6 +30,17 @@ pub const DEFAULT_DENSITY: f64 = 1500.0;
 /// SCM single-wheel benchmark (`damping_R`). A numerical damping of the elastic unloading
 /// branch, not a measured soil property; it never lifts the pressure above the Bekker yield.
 pub const DEFAULT_DAMPING: f64 = 2.0e4;
+/// Default shear damping β (s): 0.01. The Janosi shear law is rate-independent and has no
+/// hysteresis, so a rover's chassis modes that the soil's shear stiffness carries (yaw,
+/// pitch on the bogies, 3–7 Hz on the shipped rovers) were undamped: at slow tether speeds
+/// they grew until each wheel's slip swung between 0 and 0.6. β is stiffness-proportional
+/// (Rayleigh) damping of the shear, a damping ratio ζ = π f β at frequency f: 11–22 % at
+/// 3.5–7 Hz, inside the 15–25 % measured on sands at shear strains of 10⁻³–10⁻² (Seed &
+/// Idriss 1970, EERC 70-10; Hardin & Drnevich 1972, J. Soil Mech. Found. Div. 98(7)), the
+/// small end of the strains under a wheel. ASSUMED: no source measures it for these soils.
+/// In steady rolling it shifts the shear a distance β v_slip ahead (0.9 mm at 0.09 m/s,
+/// against K = 15 mm): the README run's pull rises 0.7 %.
+pub const DEFAULT_SHEAR_DAMPING: f64 = 0.01;
 /// Default gravity (m/s²) at which the Bekker moduli were measured: 9.81, a laboratory
 /// bevameter on Earth.
 pub const DEFAULT_MEASURED_GRAVITY: f64 = 9.81;
@@ -95,6 +106,10 @@ pub struct Soil {
     /// Vertical damping d_s of the elastic branch (Pa·s/m). Default [`DEFAULT_DAMPING`].
     /// Range [0, ∞).
     pub damping: f64,
+    /// Shear damping β (s; TOML `shear_damping`): the shear stress is taken at the shear
+    /// displacement β seconds ahead, j + β v_t (`contact::scm::shear::damped`). Default
+    /// [`DEFAULT_SHEAR_DAMPING`]. Range [0, 1].
+    pub shear_damping: f64,
     /// Plate (or effective contact) widths b (m) the Bekker moduli were calibrated for,
     /// [min, max]; the SCM warns outside it. Default [`DEFAULT_PLATE_WIDTH_RANGE`] (raised
     /// for k_c < 0). Range 0 < min < max, finite, with positive Bekker stiffness throughout.
@@ -251,6 +266,17 @@ impl Soil {
                 self.damping
             )
         });
+        check(
+            &mut p,
+            is_non_negative(self.shear_damping) && self.shear_damping <= 1.0,
+            "shear_damping",
+            || {
+                format!(
+                    "shear_damping = {} s is outside the valid range [0, 1]",
+                    self.shear_damping
+                )
+            },
+        );
         let [lo, hi] = self.plate_width_range;
         let range_ok = is_positive(lo) && hi.is_finite() && lo < hi;
         check(&mut p, range_ok, "plate_width_range", || {
@@ -327,6 +353,7 @@ impl Soil {
             interface_adhesion: Some(self.interface_adhesion),
             unloading_stiffness: Some(self.unloading_stiffness),
             damping: Some(self.damping),
+            shear_damping: Some(self.shear_damping),
             plate_width_range: Some(self.plate_width_range),
             measured_gravity: Some(self.measured_gravity),
             slip_sinkage_n1: Some(self.slip_sinkage_n1),
@@ -414,6 +441,9 @@ pub struct SoilSpec {
     /// Pa·s/m.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub damping: Option<f64>,
+    /// s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shear_damping: Option<f64>,
     /// [m, m].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub plate_width_range: Option<[f64; 2]>,
@@ -503,6 +533,7 @@ impl SoilSpec {
             interface_adhesion: cohesion,
             unloading_stiffness: UnloadingStiffness::Derived,
             damping: DEFAULT_DAMPING,
+            shear_damping: DEFAULT_SHEAR_DAMPING,
             plate_width_range: DEFAULT_PLATE_WIDTH_RANGE,
             measured_gravity: DEFAULT_MEASURED_GRAVITY,
             slip_sinkage_n1: DEFAULT_SLIP_SINKAGE_N1,
@@ -548,6 +579,7 @@ impl SoilSpec {
             soil.unloading_stiffness = u;
         }
         set(&mut soil.damping, self.damping);
+        set(&mut soil.shear_damping, self.shear_damping);
         if let Some(r) = self.plate_width_range {
             soil.plate_width_range = r;
         }

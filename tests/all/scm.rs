@@ -363,11 +363,14 @@ fn node_shear_displacements_follow_the_node_fixed_janosi_kinematics() {
 #[test]
 fn drawbar_pull_vs_slip_matches_the_models_own_front_half_integrals() {
     // lunar-nominal, r 0.25 m, b 0.15 m, 62.1 N, lunar gravity, γ uniform, unloading = inf,
-    // flow off; the reference integrates the same laws (node-fixed j, the patch's b_eff)
+    // flow off; the reference integrates the same laws (node-fixed j, the patch's b_eff), so
+    // the shear damping is off: the integrals are quasi-static (with it, the torque at s = 0,
+    // where j is small, is 10.5 % above them)
     let model = Model::compile(&design("single-wheel")).unwrap();
     let g = 1.62;
     let w = 62.1;
-    let soil_spec = "{ base = \"lunar-nominal\", unloading_stiffness = \"inf\" }";
+    let soil_spec =
+        "{ base = \"lunar-nominal\", unloading_stiffness = \"inf\", shear_damping = 0 }";
     let soil = regolith::terrain::lookup("lunar-nominal").unwrap();
     for s in [0.0, 0.2, 0.5] {
         let text = wheel_scene(

@@ -1090,6 +1090,14 @@ impl ContactModel for ScmContact {
                         ..shear_law
                     },
                 });
+            // a node out of contact keeps its shear while the rim has travelled less than one
+            // node spacing past it (at least CONTACT_GRACE_STEPS steps)
+            let rim_speed = kin.angular_velocity(obj.body).norm() * obj.bounding_radius
+                + kin
+                    .point_velocity(obj.body, &Point3::from(pose_wo.translation.vector))
+                    .norm();
+            let grace = shear::grace_steps(h, rim_speed, dt);
+            let beta = soil.shear_damping;
             let f = &mut forces[k];
             let mut contact_nodes = 0;
             let mut stiffness = 0.0;
@@ -1158,8 +1166,7 @@ impl ContactModel for ScmContact {
                 }
                 // a node out of contact for a few steps (flicker at the patch edge, a node the
                 // slipping rim has just excavated) keeps its shear; beyond that it enters afresh
-                let recent =
-                    node.stamp > 0 && step.wrapping_sub(node.stamp) <= shear::CONTACT_GRACE_STEPS;
+                let recent = node.stamp > 0 && step.wrapping_sub(node.stamp) <= grace;
                 let j_prev = if recent {
                     Vector3::from(node.shear)
                 } else {
@@ -1180,17 +1187,20 @@ impl ContactModel for ScmContact {
                         // soil on the soil under it, at the tip radius, at the soil's strength
                         let v_tip = kin.point_velocity(obj.body, &x_tip);
                         j_keep = shear::advance(&j_prev, &v_tip, &n_tip, dt);
-                        let jt = j_keep.norm();
+                        let j_at = shear::damped(&j_keep, &v_tip, &n_tip, beta);
+                        let jt = j_at.norm();
                         let tau = g.law.stress(s.sigma, jt);
-                        let shear = shear::direction_of(&j_keep, jt) * (tau * da);
+                        let shear = shear::direction_of(&j_at, jt) * (tau * da);
                         f.add(kin, &x_tip, &shear);
                         normal_force += shear.dot(&n_base);
                         counters.gap_nodes += 1;
                         -n_w * (s.sigma * da)
                     }
                     (ForceLaw::BekkerJanosi, _, _) => {
+                        let j_at = shear::damped(&j_new, &v, &n_w, beta);
+                        let j_abs = j_at.norm();
                         let tau = shear_law.stress(s.sigma, j_abs);
-                        (-n_w * s.sigma + shear::direction_of(&j_new, j_abs) * tau) * da
+                        (-n_w * s.sigma + shear::direction_of(&j_at, j_abs) * tau) * da
                     }
                     (ForceLaw::Dlr2010, _, _) => {
                         // the seed's F_i = ((c, c, 0) + p diag(tan φ, tan φ, 1)) n_i + μ p t_i in
@@ -1270,17 +1280,17 @@ impl ContactModel for ScmContact {
                     let x_w = pose_wo * x_o;
                     let n_w = pose_wo.rotation * Vector3::new(x_o.x, 0.0, x_o.z) / env.radius;
                     let v = kin.point_velocity(obj.body, &x_w);
-                    let recent = node.stamp > 0
-                        && step.wrapping_sub(node.stamp) <= shear::CONTACT_GRACE_STEPS;
+                    let recent = node.stamp > 0 && step.wrapping_sub(node.stamp) <= grace;
                     let j_prev = if recent {
                         Vector3::from(node.shear)
                     } else {
                         Vector3::zeros()
                     };
                     let j_new = shear::advance(&j_prev, &v, &n_w, dt);
+                    let j_at = shear::damped(&j_new, &v, &n_w, beta);
                     let cos = (-n_w.dot(&n_base)).max(COS_75);
-                    let tau = strength * (1.0 - (-j_new.norm() / shear_law.k).exp());
-                    f.add(kin, &x_w, &(shear::direction(&j_new) * (tau * h * h / cos)));
+                    let tau = strength * (1.0 - (-j_at.norm() / shear_law.k).exp());
+                    f.add(kin, &x_w, &(shear::direction(&j_at) * (tau * h * h / cos)));
                     o.staged[q] = true;
                     let nn = &mut o.next[q];
                     *nn = node;

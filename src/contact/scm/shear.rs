@@ -9,15 +9,45 @@
 //! j(θ) = r[(sin θ₁ − sin θ)/(1 − s) − (θ₁ − θ)/2 − (sin 2θ₁ − sin 2θ)/4] (θ from the downward
 //! vertical, θ₁ the entry angle), larger by about 1/(1 − s) than Wong's rim-following j.
 //!
-//! Shear stress τ = min(c + σ tan φ, c_a + σ tan δ) (1 − e^(−|j|/K)), opposing j.
+//! Shear stress τ = min(c + σ tan φ, c_a + σ tan δ) (1 − e^(−|j + β v_t|/K)), opposing
+//! j + β v_t (β the soil's `shear_damping`, see [`damped`]).
 
 use nalgebra::Vector3;
 
-/// Steps a node may be out of contact and still keep its shear displacement: a node that
-/// flickers out of contact at the patch edge for a step, or whose soil the slipping rim has
-/// just carried away, has not been left behind. 20 steps is 10 ms at the default dt — far
+/// Fewest steps a node may be out of contact and still keep its shear displacement: a node
+/// that flickers out of contact at the patch edge for a step, or whose soil the slipping rim
+/// has just carried away, has not been left behind. 20 steps is 10 ms at the default dt — far
 /// shorter than the time a node spends under a wheel, far longer than one-step flicker.
 pub const CONTACT_GRACE_STEPS: u32 = 20;
+
+/// Steps a node may be out of contact and keep its shear: while the object's surface (moving
+/// at `speed`) has travelled less than one node spacing `h` past it, and at least
+/// [`CONTACT_GRACE_STEPS`]. A grace counted in steps alone was a grace in time, so it shrank
+/// in distance with speed: a flexible rim's segment edges (which lift the rim off a node for
+/// a few millimetres of travel) reset more nodes at slow speed, and a single flexible
+/// wheel pulled 129 N at ω r = 0.071 m/s against 155 N at 0.286 m/s (181 and 189 N now).
+pub fn grace_steps(h: f64, speed: f64, dt: f64) -> u32 {
+    let travel = if speed * dt > 0.0 {
+        (h / (speed * dt)).ceil().min(u32::MAX as f64) as u32
+    } else {
+        u32::MAX
+    };
+    travel.max(CONTACT_GRACE_STEPS)
+}
+
+/// The shear displacement the stress is taken at: j + β v_t, v_t the tangential part of the
+/// surface velocity relative to the soil. The Janosi law τ(j) is elastic in the sense that it
+/// stores and returns energy along the same curve, so the shear-carried chassis modes had no
+/// damping; evaluating it β ahead adds the stiffness-proportional (Rayleigh) damping
+/// β ∂τ/∂j · v_t to first order, ζ = π f β at frequency f, and keeps |τ| within the strength.
+/// The node keeps j itself.
+#[inline]
+pub fn damped(j: &Vector3<f64>, v: &Vector3<f64>, n: &Vector3<f64>, beta: f64) -> Vector3<f64> {
+    if beta == 0.0 {
+        return *j;
+    }
+    j + (v - n * n.dot(v)) * beta
+}
 
 /// Mohr–Coulomb soil failure and the wheel–soil interface.
 #[derive(Debug, Clone, Copy, PartialEq)]
