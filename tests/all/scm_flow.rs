@@ -616,9 +616,9 @@ fn the_deformed_soil_is_written_as_vtk_and_an_svg_top_view() {
 /// rovers' drawbar range): slip-sinkage and the soil it throws aside leave a rut deeper than
 /// the towed wheel's own sinkage, with berms. The towed wheel then slides sideways in it at
 /// 5 mm/s (a 2.9° slip angle), as in the test above; the same slide on fresh soil is the
-/// reference. Measured (lunar-nominal, 62.1 N): fresh 6.57 N, rut 8.39 N with side walls;
-/// 5.55 and 6.24 N without them (the rim's cornering shear alone). In a towed wheel's own
-/// one-pass rut the lateral force is lower than on fresh soil (5.04 against 6.57 N, the test
+/// reference. Measured (lunar-nominal, 62.1 N): fresh 6.62 N, rut 8.45 N with side walls;
+/// 5.65 and 6.34 N without them (the rim's cornering shear alone). In a towed wheel's own
+/// one-pass rut the lateral force is lower than on fresh soil (4.77 against 6.62 N, the test
 /// above): that rut is only 2 mm deeper than the wheel sinks anyway, and the compacted floor
 /// shortens the rim's second-pass patch (the shear modulus K does not fall with compaction
 /// here), so the rim's cornering shear loses more than the wall adds.
