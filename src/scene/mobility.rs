@@ -1151,6 +1151,29 @@ impl Mobility {
                 );
                 metrics.insert("wheel_surface_speed_ms".into(), self.surface_speed);
                 metrics.insert("rig_slip".into(), scene.rig.slip);
+                // each driven wheel's own slip about its mean in the window: a quasi-static
+                // test holds it near the rig's slip; a rover that vibrates on its wheels
+                // (exomars' flexible rims: a 3.5 Hz yaw and a 6.5 Hz pitch mode) spreads it,
+                // and on a concave DP-slip curve the spread lowers the mean pull
+                let spread = driven
+                    .iter()
+                    .filter_map(|w| {
+                        let st = stats.get(&format!("slip.{}", w.name))?;
+                        let sd = (st.rms * st.rms - st.mean * st.mean).max(0.0).sqrt();
+                        metrics.insert(format!("slip_sd.{}", w.name), sd);
+                        Some((sd, w.name.as_str()))
+                    })
+                    .fold((0.0, ""), |a, b| if b.0 > a.0 { b } else { a });
+                metrics.insert("slip_sd_max".into(), spread.0);
+                if spread.0 > SLIP_SPREAD_WARN {
+                    warnings.push(format!(
+                        "the wheels' own slip swings by up to ±{:.2} about its mean in the \
+                         steady window ({}): the rover vibrates on its wheels, so the drawbar \
+                         pull is that of a spread of slips, and depends on the tether speed \
+                         (rig.tether_speed)",
+                        spread.0, spread.1
+                    ));
+                }
             }
             RigKind::Slope => {
                 let thr = scene.rig.slip_threshold;
@@ -1268,6 +1291,12 @@ pub fn suspension_pivots(model: &Model) -> Vec<Pivot> {
         })
         .collect()
 }
+
+/// Standard deviation of a driven wheel's own slip in the tether rig's window above which
+/// the rig warns: ±0.1 is a third of the rig's slip at s = 0.3. mer and exomars on rigid rims
+/// stay at 0.01–0.04; exomars on its flexible rims reaches 0.12–0.15 at 0.2 m/s and 0.27–0.31
+/// at 0.05 m/s.
+const SLIP_SPREAD_WARN: f64 = 0.1;
 
 /// A steering angle kept 1° inside the joint's stops (warned about when clamped).
 fn clamp_to_limits(model: &Model, steer: usize, angle: f64, warnings: &mut Vec<String>) -> f64 {

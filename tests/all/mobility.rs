@@ -344,6 +344,46 @@ fn the_drives_put_in_at_least_the_drawbar_power_at_every_slip() {
     }
 }
 
+/// The tether rig is meant to be quasi-static: each driven wheel's own slip should stay near
+/// the rig's. It reports every driven wheel's slip spread (`slip_sd.<wheel>`, the standard
+/// deviation in the steady window) and warns when one exceeds 0.1. Mer holds its slip at
+/// every tested slip. Before the soil's shear damping, its 5.75 Hz yaw mode was undamped, and
+/// at a 0.05 m/s tether its slip swung 0.30 ± 0.20. Exomars on its flexible rims still
+/// vibrates (a 3.5 Hz yaw and a 6.5 Hz pitch mode, open in issue 7). Its spread is reported
+/// and warned about, not asserted.
+#[test]
+fn the_tether_rig_reports_each_wheels_slip_spread_and_mer_holds_its_slip() {
+    for r in drawbar_runs() {
+        let sd = metric(&r.out, "slip_sd_max");
+        let warned = r.out.warnings.iter().any(|w| w.contains("slip swings"));
+        eprintln!(
+            "{} s = {}: largest slip spread ±{sd:.4}, warned {warned}",
+            r.design, r.slip
+        );
+        assert!(
+            sd.is_finite() && sd >= 0.0,
+            "{} s = {}: spread {sd}",
+            r.design,
+            r.slip
+        );
+        assert_eq!(
+            warned,
+            sd > 0.1,
+            "{} s = {}: spread ±{sd:.4}, warned {warned}: {:?}",
+            r.design,
+            r.slip,
+            r.out.warnings
+        );
+        if r.design == "mer" {
+            assert!(
+                sd < 0.1,
+                "mer s = {}: a wheel's slip swings ±{sd:.4} (measured), above ±0.1 (tolerance)",
+                r.slip
+            );
+        }
+    }
+}
+
 /// Multi-pass inside one rover (DESIGN.md §6 "multi-pass", §8): the front wheels meet fresh
 /// soil and leave a rut; the rear wheels, on the same track, meet that rut (`rut_met_m`, the
 /// rut depth z0 − (z_ref − z_p) on the centreline a patch length ahead). Their additional
