@@ -134,6 +134,24 @@ pub fn resolve(model: &Model, scene: &Scene) -> Resolution {
             break;
         }
     }
+    for w in &model.wheels {
+        if let Some(fr) = w.params.flexible
+            && scene.soil().is_some()
+        {
+            let arc = std::f64::consts::TAU * w.params.radius / fr.segments.max(1) as f64;
+            if arc < h {
+                warnings.push(format!(
+                    "{}'s flexible rim has {} segments of {arc:.4} m arc, shorter than the grid \
+                     spacing {h:.4} m: a segment may cover no soil node and its deflection \
+                     flickers; use at most {} segments or a grid of {arc:.4} m",
+                    w.name,
+                    fr.segments,
+                    (std::f64::consts::TAU * w.params.radius / h).floor() as u64
+                ));
+                break;
+            }
+        }
+    }
     let r_min = model
         .wheels
         .iter()

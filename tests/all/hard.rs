@@ -571,6 +571,46 @@ fn a_grid_coarser_than_the_grouser_thickness_is_warned_about_and_the_run_stays_f
     assert_within("coarse grid: drawbar pull (N) bounded by ±W", run.dp, -W, W);
 }
 
+/// A flexible rim's segments shorter than the grid spacing can cover no soil node. Such a
+/// segment's deflection flickers: at 192 segments of 4.7 mm on a 13.3 mm grid, the rim
+/// deflection of exomars' wheels swung by its whole mean, and a single wheel's sinkage read
+/// 44 mm against 20 mm. The fidelity stage warns and says how many segments the grid holds.
+#[test]
+fn flexible_rim_segments_shorter_than_the_grid_spacing_are_warned_about() {
+    let flexible = |segments: u32| {
+        let d = design("single-wheel");
+        let f: toml::Value = toml::from_str::<toml::Table>(&format!(
+            "f = {{ radial_stiffness = 5.26e5, damping = 1.37e3, segments = {segments} }}"
+        ))
+        .unwrap()["f"]
+            .clone();
+        Model::compile(&d.with_key("wheel.flexible", f).unwrap()).unwrap()
+    };
+    let warnings = |m: &Model| {
+        let text = carriage_text(
+            m,
+            "mss-d",
+            "slip = 0.3",
+            2.5,
+            "[fidelity]\ngrid_spacing = 0.03",
+        );
+        let sc = scene(&text);
+        let sim = Simulation::new(m, &sc, SimOptions::default()).unwrap();
+        sim.finish().warnings
+    };
+    // r = 0.25 m: 64 segments of 24.5 mm on a 30 mm grid; 32 of 49 mm
+    let w = warnings(&flexible(64));
+    let expected = "wheel's flexible rim has 64 segments of 0.0245 m arc, shorter than the grid \
+                    spacing 0.0300 m: a segment may cover no soil node and its deflection \
+                    flickers; use at most 52 segments or a grid of 0.0245 m";
+    assert!(
+        w.iter().any(|x| x == expected),
+        "expected {expected:?}, got {w:?}"
+    );
+    let w = warnings(&flexible(32));
+    assert!(!w.iter().any(|x| x.contains("flexible rim has")), "{w:?}");
+}
+
 #[test]
 fn a_time_step_at_and_above_the_stability_limit_on_soil_is_warned_and_never_hands_on_nan() {
     let m = model("single-wheel");
