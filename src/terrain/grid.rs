@@ -294,6 +294,24 @@ impl SoilGrid {
         &mut self.slots[slot].nodes[local]
     }
 
+    /// How many of `len` nodes from column `i` along a row lie in `i`'s tile (at least 1
+    /// for `len` ≥ 1): the longest run [`SoilGrid::segment_mut`] takes.
+    pub fn segment_len(i: i64, len: usize) -> usize {
+        (TILE_SIZE - (i & TILE_MASK) as usize).min(len)
+    }
+
+    /// Nodes (i..i + len, j) for writing, which must lie in one tile (`len` at most
+    /// [`SoilGrid::segment_len`]); allocates the tile (pristine) on first touch, as
+    /// [`SoilGrid::node_mut`] of any of them would.
+    pub fn segment_mut(&mut self, i: i64, j: i64, len: usize) -> &mut [Node] {
+        let (key, local) = split(i, j);
+        let slot = match self.find_cached(key) {
+            Some(slot) => slot,
+            None => self.allocate(key),
+        };
+        &mut self.slots[slot].nodes[local..local + len]
+    }
+
     /// Copy the rectangle of `ni` × `nj` nodes starting at (i0, j0) into `out`, dense and
     /// row-major (`out[(j − j0) · ni + (i − i0)]`), pristine where untouched. Allocates no
     /// tiles, and no memory when `out` already has the capacity.

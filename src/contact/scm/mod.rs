@@ -40,7 +40,7 @@ use super::objects::Envelope;
 use super::{ContactModel, ContactObject, ObjectForce, ObjectKind};
 use crate::dynamics::Kinematics;
 use crate::scene::{ForceLaw, PressureDistribution, ScmOptions, SlipSinkage};
-use crate::terrain::{BaseShape, Node, Soil, SoilGrid};
+use crate::terrain::{BaseShape, Node, Soil, SoilGrid, TILE_SIZE};
 
 /// Time constant of the slip filter of slip-sinkage (s).
 const SLIP_FILTER_S: f64 = 0.2;
@@ -1366,37 +1366,65 @@ impl ContactModel for ScmContact {
             } else {
                 o.dep.fill(0.0);
             }
-            // one pass: a node's new state, then its deposit (nodes are distinct, so this is
-            // the order of the two separate passes it replaces); max_ref is a maximum over
-            // the same values
-            for (q, i, j) in o.win.nodes() {
-                // a node not staged is unchanged (its proposed state is the committed one)
-                let staged = o.staged[q];
-                let changed = staged && o.next[q] != o.nodes[q];
-                let dep = o.dep[q];
-                if changed || dep != 0.0 {
-                    let node = self.grid.node_mut(i, j);
-                    if changed {
-                        *node = o.next[q];
-                        self.counters.committed_nodes += 1;
+            // node by node in dense order: its new state, then its deposit (nodes are
+            // distinct, so this is the order of two separate passes); max_ref is a maximum
+            // over the same values. By tile segments of each row: what each node of a segment
+            // takes is found first, then the segment's nodes in the grid once if any takes
+            // something (no other tile is touched in between, so the same tiles are allocated
+            // in the same order as with a grid look-up per node)
+            const CHANGED: u8 = 1;
+            const DEPOSIT: u8 = 2;
+            let (ni, i0, j0) = (o.win.ni, o.win.i0, o.win.j0);
+            let mut takes = [0u8; TILE_SIZE];
+            for lj in 0..o.win.nj {
+                let j = j0 + lj as i64;
+                let mut li = 0;
+                while li < ni {
+                    let i = i0 + li as i64;
+                    let len = SoilGrid::segment_len(i, ni - li);
+                    let q0 = lj * ni + li;
+                    let mut any = 0;
+                    for (m, t) in takes[..len].iter_mut().enumerate() {
+                        let q = q0 + m;
+                        // a node not staged is unchanged (its proposed state is the committed
+                        // one)
+                        let changed = o.staged[q] && o.next[q] != o.nodes[q];
+                        *t = if changed { CHANGED } else { 0 }
+                            | if o.dep[q] != 0.0 { DEPOSIT } else { 0 };
+                        any |= *t;
                     }
-                    if dep != 0.0 {
-                        node.z_ref += dep;
-                        if opts.loose_deposits {
-                            node.loose += dep;
+                    let mut seg = (any != 0).then(|| self.grid.segment_mut(i, j, len));
+                    for (m, &t) in takes[..len].iter().enumerate() {
+                        let q = q0 + m;
+                        if let Some(nodes) = seg.as_deref_mut()
+                            && t != 0
+                        {
+                            let node = &mut nodes[m];
+                            if t & CHANGED != 0 {
+                                *node = o.next[q];
+                                self.counters.committed_nodes += 1;
+                            }
+                            if t & DEPOSIT != 0 {
+                                let dep = o.dep[q];
+                                node.z_ref += dep;
+                                if opts.loose_deposits {
+                                    node.loose += dep;
+                                }
+                                if node.z_ref > self.max_ref {
+                                    self.max_ref = node.z_ref;
+                                }
+                            }
                         }
-                        if node.z_ref > self.max_ref {
-                            self.max_ref = node.z_ref;
+                        let z_ref = if o.staged[q] {
+                            o.next[q].z_ref
+                        } else {
+                            o.nodes[q].z_ref
+                        };
+                        if z_ref > self.max_ref {
+                            self.max_ref = z_ref;
                         }
                     }
-                }
-                let z_ref = if staged {
-                    o.next[q].z_ref
-                } else {
-                    o.nodes[q].z_ref
-                };
-                if z_ref > self.max_ref {
-                    self.max_ref = z_ref;
+                    li += len;
                 }
             }
         }
