@@ -857,19 +857,33 @@ impl ContactModel for ScmContact {
             // the passes below visit only these
             o.cnodes.clear();
             let (mut xmin, mut xmax, mut ymin, mut ymax) = (i64::MAX, i64::MIN, i64::MAX, i64::MIN);
-            for (q, i, j, _) in hit_nodes(&o.win, &o.tri) {
-                let node = &o.nodes[q];
-                let phi = node.z_ref - o.z[q] - node.z_p;
-                o.phi[q] = phi;
-                if phi > 0.0 {
-                    o.contact[q] = true;
-                    o.cnodes.push((q, i, j));
-                    xmin = xmin.min(i);
-                    xmax = xmax.max(i);
-                    ymin = ymin.min(j);
-                    ymax = ymax.max(j);
-                    let z = (node.z_ref - o.z[q]).max(0.0);
-                    o.zn[q] = if n_exp == 1.0 { z } else { z.powf(n_exp) };
+            // (row by row over the window's buffers, each cut to the row once: a node the
+            // object does not cover costs one test)
+            let (ni, i0, j0) = (o.win.ni, o.win.i0, o.win.j0);
+            for lj in 0..o.win.nj {
+                let (r0, r1) = (lj * ni, (lj + 1) * ni);
+                let j = j0 + lj as i64;
+                let (tri, nodes, zb) = (&o.tri[r0..r1], &o.nodes[r0..r1], &o.z[r0..r1]);
+                let (phis, contact) = (&mut o.phi[r0..r1], &mut o.contact[r0..r1]);
+                let zn = &mut o.zn[r0..r1];
+                for li in 0..ni {
+                    if tri[li] == NO_HIT {
+                        continue;
+                    }
+                    let node = &nodes[li];
+                    let phi = node.z_ref - zb[li] - node.z_p;
+                    phis[li] = phi;
+                    if phi > 0.0 {
+                        let i = i0 + li as i64;
+                        contact[li] = true;
+                        o.cnodes.push((r0 + li, i, j));
+                        xmin = xmin.min(i);
+                        xmax = xmax.max(i);
+                        ymin = ymin.min(j);
+                        ymax = ymax.max(j);
+                        let z = (node.z_ref - zb[li]).max(0.0);
+                        zn[li] = if n_exp == 1.0 { z } else { z.powf(n_exp) };
+                    }
                 }
             }
             let any = !o.cnodes.is_empty();
@@ -993,12 +1007,23 @@ impl ContactModel for ScmContact {
                     && (total - c.nodes as f64).abs() <= 0.02 * c.nodes as f64 + 1.0;
                 if reuse {
                     counters.gamma_reused += 1;
+                    // the contact nodes run in dense order: each row's start in the carried
+                    // field is found once per row (the same values as testing each node
+                    // against its window)
+                    let cw = c.win;
+                    let (ci0, ci1) = (cw.i0, cw.i0 + cw.ni as i64);
+                    let mut row: (i64, Option<usize>) = (i64::MIN, None);
                     for &(q, i, j) in &o.cnodes {
-                        o.gamma[q] = if c.win.contains(i, j) {
-                            let v = c.values[c.win.index(i, j)];
-                            if v > 0.0 { v } else { 1.0 }
-                        } else {
-                            1.0
+                        if j != row.0 {
+                            let inside = j >= cw.j0 && j < cw.j0 + cw.nj as i64;
+                            row = (j, inside.then(|| (j - cw.j0) as usize * cw.ni));
+                        }
+                        o.gamma[q] = match row.1 {
+                            Some(start) if i >= ci0 && i < ci1 => {
+                                let v = c.values[start + (i - ci0) as usize];
+                                if v > 0.0 { v } else { 1.0 }
+                            }
+                            _ => 1.0,
                         };
                     }
                     // mean exactly 1 per patch (one pass for the sums, one for the division)
