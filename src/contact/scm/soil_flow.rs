@@ -415,6 +415,26 @@ pub fn displace(
     c.residual = c.residual.max((displaced - compacted - deposited).abs());
 }
 
+/// The first index at or after `from` whose mark is not 0 (`marks.len()` if none), eight
+/// marks at a time.
+fn next_marked(marks: &[u8], from: usize) -> usize {
+    let mut k = from;
+    while let Some(bytes) = marks.get(k..k + 8) {
+        let Ok(word) = <[u8; 8]>::try_from(bytes) else {
+            break;
+        };
+        let w = u64::from_le_bytes(word);
+        if w != 0 {
+            return k + (w.trailing_zeros() / 8) as usize;
+        }
+        k += 8;
+    }
+    let rest = marks.get(k..).unwrap_or(&[]);
+    rest.iter()
+        .position(|&m| m != 0)
+        .map_or(marks.len(), |p| k + p)
+}
+
 /// Take a layer `t` off the top of a node's column: its loose soil goes first.
 fn take_loose(n: &mut Node, t: f64) {
     if t >= n.loose {
@@ -440,8 +460,9 @@ pub struct ErosionScratch {
     roofs: Vec<f64>,
     /// Per row: may it hold material (see [`erode`]).
     rows: Vec<bool>,
-    /// Per node of the row being swept: has it a pair steeper than tan ψ.
-    steep: Vec<bool>,
+    /// Per node of the row being swept: has it a pair steeper than tan ψ (1) or not (0);
+    /// bytes, so that [`next_marked`] reads eight at a time.
+    steep: Vec<u8>,
 }
 
 /// Flag: an object holds the node this step (it takes part in no pair).
@@ -548,7 +569,7 @@ pub fn erode(
     let rises = runs.map(|run| tan_psi * run);
     // (every entry is set for each row swept)
     steep.clear();
-    steep.resize(ni, false);
+    steep.resize(ni, 0);
     let mut moved_total = 0.0;
     let mut residual = 0.0_f64;
     let mut sweeps = 0;
@@ -582,10 +603,10 @@ pub fn erode(
                             .zip(&h1[2..])
                             .zip(&h1[..ni - 2]);
                         for (((((s, &a), &e), &n), &ne), &nw) in inner {
-                            *s = exceeds(a, e, rises[0])
+                            *s = (exceeds(a, e, rises[0])
                                 | exceeds(a, n, rises[1])
                                 | exceeds(a, ne, rises[2])
-                                | exceeds(a, nw, rises[3]);
+                                | exceeds(a, nw, rises[3])) as u8;
                         }
                     }
                     for li in [0, ni - 1] {
@@ -598,25 +619,30 @@ pub fn erode(
                         if li > 0 {
                             st |= exceeds(a, h1[li - 1], rises[3]);
                         }
-                        steep[li] = st;
+                        steep[li] = st as u8;
                     }
                 } else {
                     for (s, w) in steep[..ni - 1].iter_mut().zip(h0.windows(2)) {
-                        *s = exceeds(w[0], w[1], rises[0]);
+                        *s = exceeds(w[0], w[1], rises[0]) as u8;
                     }
-                    steep[ni - 1] = false;
+                    steep[ni - 1] = 0;
                 }
             }
             let mut stale_to = 0;
-            for li in 0..ni {
+            let mut next = 0;
+            while next < ni {
+                let li = next;
+                next += 1;
+                // no pair steeper than tan ψ (and no transfer since that was found): every
+                // pair below would be passed over, and so at every node up to the next one
+                // marked (no transfer happens in between)
+                if steep[li] == 0 && li >= stale_to {
+                    next = next_marked(&steep[..ni], next);
+                    continue;
+                }
                 let k = lj * ni + li;
                 // a node held by an object this step takes part in no pair
                 if flags[k] & HELD != 0 {
-                    continue;
-                }
-                // no pair steeper than tan ψ (and no transfer since that was found): every
-                // pair below would be passed over
-                if !steep[li] && li >= stale_to {
                     continue;
                 }
                 // no material at the node nor at any of its pair partners (read now: the
@@ -723,5 +749,34 @@ pub fn erode(
     if moved_total > 0.0 {
         // the nodes a transfer changed (the others are as read)
         grid.write_window_marked(win.i0, win.j0, win.ni, win.nj, scratch, flags, MOVED);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn next_marked_finds_the_same_node_as_a_scan_one_by_one() {
+        // every mark pattern of 19 nodes with up to two marks, from every start
+        let n = 19;
+        let mut cases = 0;
+        for a in 0..=n {
+            for b in a..=n {
+                let mut marks = vec![0u8; n];
+                for k in [a, b] {
+                    if k < n {
+                        marks[k] = 1;
+                    }
+                }
+                for from in 0..=n {
+                    let scan = (from..n).find(|&k| marks[k] != 0).unwrap_or(n);
+                    let found = next_marked(&marks, from);
+                    assert_eq!(found, scan, "marks at {a}, {b} (of {n}) from {from}");
+                    cases += 1;
+                }
+            }
+        }
+        println!("next_marked agreed with the one-by-one scan in {cases} cases");
     }
 }
