@@ -415,6 +415,106 @@ pub fn displace(
     c.residual = c.residual.max((displaced - compacted - deposited).abs());
 }
 
+/// Whether a pair with heights `a`, `b` is steeper than its `rise`: its excess |a − b| − rise
+/// is positive (the pair test's own expression).
+#[inline(always)]
+fn exceeds(a: f64, b: f64, rise: f64) -> bool {
+    (a - b).abs() - rise > 0.0
+}
+
+/// The steep marks of the interior nodes 1..n − 1 of a row (`h0`, n heights) with a row
+/// above it (`h1`): whether a node's pair east, north, north-east or north-west (`rises` in
+/// that order) exceeds its rise. `steep[0]` and `steep[n − 1]` are left as they are.
+fn mark_steep_inner(h0: &[f64], h1: &[f64], rises: [f64; 4], steep: &mut [u8]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        return unsafe { mark_steep_inner_avx2(h0, h1, rises, steep) };
+    }
+    mark_steep_inner_kernel(h0, h1, rises, steep, 1)
+}
+
+/// [`mark_steep_inner`] from node `from` on, one node at a time.
+#[inline(always)]
+fn mark_steep_inner_kernel(h0: &[f64], h1: &[f64], rises: [f64; 4], steep: &mut [u8], from: usize) {
+    let n = steep.len().min(h0.len()).min(h1.len());
+    if n < 3 || from >= n - 1 {
+        return;
+    }
+    let inner = steep[from..n - 1]
+        .iter_mut()
+        .zip(&h0[from..n - 1])
+        .zip(&h0[from + 1..n])
+        .zip(&h1[from..n - 1])
+        .zip(&h1[from + 1..n])
+        .zip(&h1[from - 1..n - 2]);
+    for (((((s, &a), &e), &nn), &ne), &nw) in inner {
+        *s = (exceeds(a, e, rises[0])
+            | exceeds(a, nn, rises[1])
+            | exceeds(a, ne, rises[2])
+            | exceeds(a, nw, rises[3])) as u8;
+    }
+}
+
+/// [`mark_steep_inner`] written out in AVX2, four nodes at a time: the same IEEE operations
+/// (|Δ| by clearing the sign bit, as `f64::abs`; `>` as an ordered compare, false for NaN as
+/// the scalar test), so the same marks; the last nodes one at a time.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn mark_steep_inner_avx2(h0: &[f64], h1: &[f64], rises: [f64; 4], steep: &mut [u8]) {
+    use std::arch::x86_64::{
+        _CMP_GT_OQ, _mm256_andnot_pd, _mm256_cmp_pd, _mm256_loadu_pd, _mm256_movemask_pd,
+        _mm256_or_pd, _mm256_set1_pd, _mm256_setzero_pd, _mm256_sub_pd,
+    };
+    // byte k of EXPAND[b] is bit k of b: four marks from a compare's four sign bits
+    const EXPAND: [u32; 16] = {
+        let mut t = [0u32; 16];
+        let mut b = 0;
+        while b < 16 {
+            let mut k = 0;
+            while k < 4 {
+                t[b] |= (((b >> k) & 1) as u32) << (8 * k);
+                k += 1;
+            }
+            b += 1;
+        }
+        t
+    };
+    let n = steep.len().min(h0.len()).min(h1.len());
+    if n < 3 {
+        return;
+    }
+    let sign = _mm256_set1_pd(-0.0);
+    let zero = _mm256_setzero_pd();
+    let r = rises.map(|x| _mm256_set1_pd(x));
+    let mut li = 1;
+    // nodes li..li + 4 read heights up to li + 4 ≤ n − 1 in both rows
+    while li + 5 <= n {
+        // SAFETY: li − 1 ≥ 0 and li + 4 + 1 ≤ n, the length of h0 and h1
+        let (a, e, nn, ne, nw) = unsafe {
+            (
+                _mm256_loadu_pd(h0.as_ptr().add(li)),
+                _mm256_loadu_pd(h0.as_ptr().add(li + 1)),
+                _mm256_loadu_pd(h1.as_ptr().add(li)),
+                _mm256_loadu_pd(h1.as_ptr().add(li + 1)),
+                _mm256_loadu_pd(h1.as_ptr().add(li - 1)),
+            )
+        };
+        let over = |b, rise| {
+            let d = _mm256_andnot_pd(sign, _mm256_sub_pd(a, b));
+            _mm256_cmp_pd::<_CMP_GT_OQ>(_mm256_sub_pd(d, rise), zero)
+        };
+        let any = _mm256_or_pd(
+            _mm256_or_pd(over(e, r[0]), over(nn, r[1])),
+            _mm256_or_pd(over(ne, r[2]), over(nw, r[3])),
+        );
+        let bits = _mm256_movemask_pd(any) as usize & 15;
+        steep[li..li + 4].copy_from_slice(&EXPAND[bits].to_le_bytes());
+        li += 4;
+    }
+    mark_steep_inner_kernel(h0, h1, rises, steep, li);
+}
+
 /// The first index at or after `from` whose mark is not 0 (`marks.len()` if none), eight
 /// marks at a time.
 fn next_marked(marks: &[u8], from: usize) -> usize {
@@ -590,24 +690,11 @@ pub fn erode(
             // marks of nodes up to li + 2 no longer hold and those are tested in full
             {
                 let h0 = &heights[lj * ni..][..ni];
-                let exceeds = |a: f64, b: f64, rise: f64| (a - b).abs() - rise > 0.0;
                 if next_row {
                     let h1 = &heights[(lj + 1) * ni..][..ni];
                     // the interior nodes in one pass (all four partners inside), then the ends
                     if ni >= 3 {
-                        let inner = steep[1..ni - 1]
-                            .iter_mut()
-                            .zip(&h0[1..ni - 1])
-                            .zip(&h0[2..])
-                            .zip(&h1[1..ni - 1])
-                            .zip(&h1[2..])
-                            .zip(&h1[..ni - 2]);
-                        for (((((s, &a), &e), &n), &ne), &nw) in inner {
-                            *s = (exceeds(a, e, rises[0])
-                                | exceeds(a, n, rises[1])
-                                | exceeds(a, ne, rises[2])
-                                | exceeds(a, nw, rises[3])) as u8;
-                        }
+                        mark_steep_inner(h0, h1, rises, &mut steep[..ni]);
                     }
                     for li in [0, ni - 1] {
                         let a = h0[li];
@@ -778,5 +865,35 @@ mod tests {
             }
         }
         println!("next_marked agreed with the one-by-one scan in {cases} cases");
+    }
+
+    #[test]
+    fn steep_marks_of_the_avx2_kernel_match_the_portable_ones() {
+        // rows of every length 3..40 with heights on a coarse lattice (many pairs exactly at
+        // their rise: excess 0, not steep), a NaN and an infinity among them
+        let rises = [0.5, 0.25, 0.75, 0.75];
+        let mut seed = 12345_u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 33) % 8) as f64 * 0.25
+        };
+        let mut marked = 0;
+        for n in 3..40 {
+            let mut h0: Vec<f64> = (0..n).map(|_| next()).collect();
+            let h1: Vec<f64> = (0..n).map(|_| next()).collect();
+            if n > 10 {
+                h0[5] = f64::NAN;
+                h0[9] = f64::INFINITY;
+            }
+            let mut portable = vec![7u8; n];
+            mark_steep_inner_kernel(&h0, &h1, rises, &mut portable, 1);
+            let mut chosen = vec![7u8; n];
+            mark_steep_inner(&h0, &h1, rises, &mut chosen);
+            assert_eq!(chosen, portable, "row of {n}: heights {h0:?} / {h1:?}");
+            marked += portable.iter().filter(|&&m| m == 1).count();
+        }
+        println!("the kernels agreed on 37 rows ({marked} nodes marked steep)");
     }
 }
