@@ -101,6 +101,9 @@ pub struct Border {
     dep: Vec<f64>,
     /// The excavated part of it (m), kept apart: it is placed whole.
     exc: Vec<f64>,
+    /// Per column of the row being searched (scratch): a contact node in it, in the row
+    /// or a row beside it.
+    near: Vec<bool>,
 }
 
 impl Border {
@@ -325,17 +328,30 @@ pub fn displace(
     } else {
         (cj0.saturating_sub(1), (cj1 + 1).min(nj))
     };
+    // (by rows: which columns hold a contact node in the row or the rows beside it, then
+    // whether a node's column or a column beside it does: the same 3 × 3 test)
+    let (ca0, ca1) = (ri0.saturating_sub(1), (ri1 + 1).min(ni));
     for lj in rj0..rj1 {
         let (b0, b1) = (lj.saturating_sub(1), (lj + 1).min(nj - 1));
+        border.near.clear();
+        border.near.resize(ca0, false);
+        border
+            .near
+            .extend_from_slice(&contact[b0 * ni + ca0..b0 * ni + ca1]);
+        for b in b0 + 1..=b1 {
+            let row = &contact[b * ni + ca0..b * ni + ca1];
+            for (n, &c) in border.near[ca0..ca1].iter_mut().zip(row) {
+                *n |= c;
+            }
+        }
+        let row = &contact[lj * ni..(lj + 1) * ni];
         for li in ri0..ri1 {
-            let k = lj * ni + li;
-            if contact[k] {
+            if row[li] {
                 continue;
             }
             let (a0, a1) = (li.saturating_sub(1), (li + 1).min(ni - 1));
-            let touches = (b0..=b1).any(|b| contact[b * ni + a0..=b * ni + a1].contains(&true));
-            if touches {
-                border.push(k, li, lj);
+            if border.near[a0] | border.near[li] | border.near[a1] {
+                border.push(lj * ni + li, li, lj);
             }
         }
     }
@@ -560,6 +576,8 @@ pub struct ErosionScratch {
     roofs: Vec<f64>,
     /// Per row: may it hold material (see [`erode`]).
     rows: Vec<bool>,
+    /// Per column: its term x up_x of the heights.
+    cols: Vec<f64>,
     /// Per node of the row being swept: has it a pair steeper than tan ψ (1) or not (0);
     /// bytes, so that [`next_marked`] reads eight at a time.
     steep: Vec<u8>,
@@ -599,6 +617,7 @@ pub fn erode(
         heights,
         roofs,
         rows,
+        cols,
         steep,
     } = scratch;
     grid.read_window(win.i0, win.j0, win.ni, win.nj, scratch);
@@ -646,6 +665,9 @@ pub fn erode(
     flags.clear();
     heights.clear();
     rows.clear();
+    // the column terms x up_x of the heights, once per column
+    cols.clear();
+    cols.extend((0..ni).map(|li| li as f64 * h * up_b[0]));
     for (lj, nodes) in scratch.chunks_exact(ni).take(nj).enumerate() {
         let start = flags.len();
         flags.extend(
@@ -653,7 +675,14 @@ pub fn erode(
                 .iter()
                 .map(|n| has_material(n) | if n.stamp == step { HELD } else { 0 }),
         );
-        heights.extend(nodes.iter().enumerate().map(|(li, n)| height(n, li, lj)));
+        // (`height` with its column and row terms looked up: the same products and sums)
+        let y_up = lj as f64 * h * up_b[1];
+        heights.extend(
+            nodes
+                .iter()
+                .zip(&cols[..])
+                .map(|(n, &x_up)| x_up + y_up + (n.z_ref - n.z_p) * up_b[2]),
+        );
         let any = flags[start..].iter().fold(0, |a, &f| a | f);
         rows.push(any & MATERIAL != 0);
     }
