@@ -686,18 +686,19 @@ fn passive_face(
     r.k_p * (r.unit_weight * d + load) + 2.0 * r.cohesion * r.k_p.sqrt()
 }
 
-/// Adds `value(q, patch)` of every contact node (dense index q, in `cnodes` order) into
-/// `sums[patch]`. The running sum stays in a register while the patch repeats (one patch
-/// in most steps), instead of a load and store per node: the same additions in the same
-/// order.
+/// Adds `value((q, i, j), patch)` of every contact node (dense index q, node (i, j), in
+/// `cnodes` order, one call each) into `sums[patch]`. The running sum stays in a register
+/// while the patch repeats (one patch in most steps), instead of a load and store per node:
+/// the same additions in the same order.
 fn sum_by_patch(
     cnodes: &[(usize, i64, i64)],
     label: &[u32],
     sums: &mut [f64],
-    value: impl Fn(usize, usize) -> f64,
+    mut value: impl FnMut(&(usize, i64, i64), usize) -> f64,
 ) {
     let mut run: Option<(usize, f64)> = None;
-    for &(q, _, _) in cnodes {
+    for node in cnodes {
+        let q = node.0;
         let l = label[q] as usize;
         let acc = match run {
             Some((rl, acc)) if rl == l => acc,
@@ -708,7 +709,7 @@ fn sum_by_patch(
                 sums[l]
             }
         };
-        run = Some((l, acc + value(q, l)));
+        run = Some((l, acc + value(node, l)));
     }
     if let Some((rl, acc)) = run {
         sums[rl] = acc;
@@ -924,10 +925,8 @@ impl ContactModel for ScmContact {
             let np = patch::label(&o.win, &o.contact, &mut o.label, labels);
             o.patches.clear();
             o.patches.resize(np, Patch::default());
-            // (every contact node is labelled)
-            for &(q, _, _) in &o.cnodes {
-                o.patches[o.label[q] as usize].nodes += 1;
-            }
+            // (every contact node is labelled: a patch's nodes are its runs')
+            patch::count_nodes(labels, &mut o.patches);
             let bbox = Window {
                 i0: xmin,
                 j0: ymin,
@@ -977,10 +976,16 @@ impl ContactModel for ScmContact {
             o.patch_k.clear();
             o.patch_k
                 .extend(o.patches.iter().map(|p| soil.bekker_k(p.b_eff).max(0.0)));
-            // mean Bekker pressure with γ = 1 per patch (the γ exponent needs it)
+            // mean Bekker pressure with γ = 1 per patch (the γ exponent needs it), and in the
+            // same pass the sums of the contact nodes' coordinates (their centroid, for γ)
             o.patch_sum.clear();
             o.patch_sum.resize(o.patches.len(), 0.0);
-            sum_by_patch(&o.cnodes, &o.label, &mut o.patch_sum, |q, l| {
+            let (mut cx, mut cy) = (0.0, 0.0);
+            sum_by_patch(&o.cnodes, &o.label, &mut o.patch_sum, |&(q, i, j), l| {
+                if seed_gamma {
+                    cx += i as f64;
+                    cy += j as f64;
+                }
                 o.patch_k[l] * o.zn[q]
             });
             let tb = Instant::now();
@@ -991,11 +996,6 @@ impl ContactModel for ScmContact {
                 // γ is a smooth field over the patch: recompute it when the patch has moved
                 // more than `gamma_refresh` grid spacings or changed size, else carry the
                 // last field over by node and renormalise (the mean stays exactly 1)
-                let (mut cx, mut cy) = (0.0, 0.0);
-                for &(_, i, j) in &o.cnodes {
-                    cx += i as f64;
-                    cy += j as f64;
-                }
                 let total = o.patches.iter().map(|p| p.nodes).sum::<usize>().max(1) as f64;
                 let (cx, cy) = (cx / total, cy / total);
                 let c = &o.gamma_cache;
@@ -1013,7 +1013,11 @@ impl ContactModel for ScmContact {
                     let cw = c.win;
                     let (ci0, ci1) = (cw.i0, cw.i0 + cw.ni as i64);
                     let mut row: (i64, Option<usize>) = (i64::MIN, None);
-                    for &(q, i, j) in &o.cnodes {
+                    // mean exactly 1 per patch (one pass for the values and their sums, one
+                    // for the division)
+                    o.patch_sum.clear();
+                    o.patch_sum.resize(o.patches.len(), 0.0);
+                    sum_by_patch(&o.cnodes, &o.label, &mut o.patch_sum, |&(q, i, j), _| {
                         if j != row.0 {
                             let inside = j >= cw.j0 && j < cw.j0 + cw.nj as i64;
                             row = (j, inside.then(|| (j - cw.j0) as usize * cw.ni));
@@ -1025,11 +1029,8 @@ impl ContactModel for ScmContact {
                             }
                             _ => 1.0,
                         };
-                    }
-                    // mean exactly 1 per patch (one pass for the sums, one for the division)
-                    o.patch_sum.clear();
-                    o.patch_sum.resize(o.patches.len(), 0.0);
-                    sum_by_patch(&o.cnodes, &o.label, &mut o.patch_sum, |q, _| o.gamma[q]);
+                        o.gamma[q]
+                    });
                     for (sum, p) in o.patch_sum.iter_mut().zip(&o.patches) {
                         *sum /= p.nodes.max(1) as f64;
                     }

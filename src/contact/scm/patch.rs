@@ -109,6 +109,14 @@ pub fn label(win: &Window, contact: &[bool], label: &mut [u32], s: &mut LabelScr
     n as usize
 }
 
+/// Adds the node count of each patch of the last [`label`] (the lengths of its runs) into
+/// `patches[p].nodes`.
+pub fn count_nodes(s: &LabelScratch, patches: &mut [Patch]) {
+    for (&(_, first, last), &p) in s.runs.iter().zip(&s.patch) {
+        patches[p as usize].nodes += last - first + 1;
+    }
+}
+
 /// Root of run `r`, halving the path on the way.
 fn find(parent: &mut [u32], mut r: u32) -> u32 {
     while parent[r as usize] != r {
