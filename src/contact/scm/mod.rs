@@ -1402,57 +1402,62 @@ impl ContactModel for ScmContact {
             const DEPOSIT: u8 = 2;
             let (ni, i0, j0) = (o.win.ni, o.win.i0, o.win.j0);
             let mut takes = [0u8; TILE_SIZE];
+            // (the running maximum and count in locals: the same comparisons in the same order)
+            let (mut max_ref, mut committed) = (self.max_ref, 0);
             for lj in 0..o.win.nj {
                 let j = j0 + lj as i64;
                 let mut li = 0;
                 while li < ni {
                     let i = i0 + li as i64;
                     let len = SoilGrid::segment_len(i, ni - li);
-                    let q0 = lj * ni + li;
+                    let q = lj * ni + li..lj * ni + li + len;
+                    let (staged, next) = (&o.staged[q.clone()], &o.next[q.clone()]);
+                    let (nodes, dep) = (&o.nodes[q.clone()], &o.dep[q]);
+                    let takes = &mut takes[..len];
                     let mut any = 0;
-                    for (m, t) in takes[..len].iter_mut().enumerate() {
-                        let q = q0 + m;
+                    for m in 0..len {
                         // a node not staged is unchanged (its proposed state is the committed
                         // one)
-                        let changed = o.staged[q] && o.next[q] != o.nodes[q];
-                        *t = if changed { CHANGED } else { 0 }
-                            | if o.dep[q] != 0.0 { DEPOSIT } else { 0 };
-                        any |= *t;
+                        let changed = staged[m] && next[m] != nodes[m];
+                        takes[m] = if changed { CHANGED } else { 0 }
+                            | if dep[m] != 0.0 { DEPOSIT } else { 0 };
+                        any |= takes[m];
                     }
                     let mut seg = (any != 0).then(|| self.grid.segment_mut(i, j, len));
-                    for (m, &t) in takes[..len].iter().enumerate() {
-                        let q = q0 + m;
-                        if let Some(nodes) = seg.as_deref_mut()
+                    for m in 0..len {
+                        let t = takes[m];
+                        if let Some(grid_nodes) = seg.as_deref_mut()
                             && t != 0
                         {
-                            let node = &mut nodes[m];
+                            let node = &mut grid_nodes[m];
                             if t & CHANGED != 0 {
-                                *node = o.next[q];
-                                self.counters.committed_nodes += 1;
+                                *node = next[m];
+                                committed += 1;
                             }
                             if t & DEPOSIT != 0 {
-                                let dep = o.dep[q];
-                                node.z_ref += dep;
+                                node.z_ref += dep[m];
                                 if opts.loose_deposits {
-                                    node.loose += dep;
+                                    node.loose += dep[m];
                                 }
-                                if node.z_ref > self.max_ref {
-                                    self.max_ref = node.z_ref;
+                                if node.z_ref > max_ref {
+                                    max_ref = node.z_ref;
                                 }
                             }
                         }
-                        let z_ref = if o.staged[q] {
-                            o.next[q].z_ref
+                        let z_ref = if staged[m] {
+                            next[m].z_ref
                         } else {
-                            o.nodes[q].z_ref
+                            nodes[m].z_ref
                         };
-                        if z_ref > self.max_ref {
-                            self.max_ref = z_ref;
+                        if z_ref > max_ref {
+                            max_ref = z_ref;
                         }
                     }
                     li += len;
                 }
             }
+            self.max_ref = max_ref;
+            self.counters.committed_nodes += committed;
         }
         if opts.erosion {
             for k in 0..self.objs.len() {
