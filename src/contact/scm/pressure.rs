@@ -334,6 +334,7 @@ impl PressureLaw {
     /// the full depth), and a slipping grouser that throws soil onto the rut and presses it
     /// again raises the soil's Bekker depth at every pass.
     #[allow(clippy::too_many_arguments)]
+    #[inline]
     pub fn stress_loose(
         &self,
         z: f64,
