@@ -123,7 +123,8 @@ impl Border {
 /// Spread `volume` over the border nodes ahead of direction `dir` (unit, base plane) from
 /// node `from`, adding heights to the border's deposits. The weight cos θ / d is
 /// (Δr · dir)⁺ / |Δr|²: no square roots. Returns the volume placed (0 when no border node
-/// lies ahead).
+/// lies ahead). `avx2`: the CPU supports AVX2 (the AVX2 kernel is used).
+#[inline(always)]
 fn spread(
     win: &Window,
     h: f64,
@@ -131,16 +132,19 @@ fn spread(
     from: usize,
     dir: [f64; 2],
     volume: f64,
+    avx2: bool,
 ) -> f64 {
     let (fi, fj) = ((from % win.ni) as f64, (from / win.ni) as f64);
     let n = border.node.len();
     let Border { x, y, w, dep, .. } = border;
     let (x, y, w, dep) = (&x[..n], &y[..n], &mut w[..n], &mut dep[..n]);
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU supports AVX2 (checked just above).
+    if avx2 {
+        // SAFETY: `avx2` is true only on a CPU that supports AVX2 (see `displace`).
         return unsafe { spread_avx2(x, y, fi, fj, dir, h, volume, w, dep) };
     }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = avx2;
     spread_kernel(x, y, fi, fj, dir, h, volume, w, dep)
 }
 
@@ -308,6 +312,71 @@ pub fn displace(
     dep: &mut [f64],
     c: &mut FlowCounters,
 ) {
+    // the kernel chosen once per call, and the whole pass compiled for it (the spread kernel
+    // inlined into it, not called through a dispatch per source node)
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        return unsafe {
+            displace_avx2(
+                win, h, dt, flow_on, excavation, contact, cbox, roof, nodes, next, flow, border,
+                dep, c,
+            )
+        };
+    }
+    displace_with(
+        win, h, dt, flow_on, excavation, contact, cbox, roof, nodes, next, flow, border, dep, c,
+        false,
+    )
+}
+
+/// [`displace`] compiled with AVX2 enabled (the same IEEE operations: AVX2 brings no fused
+/// multiply–add), using the AVX2 spread kernel.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+fn displace_avx2(
+    win: &Window,
+    h: f64,
+    dt: f64,
+    flow_on: bool,
+    excavation: Option<f64>,
+    contact: &[bool],
+    cbox: &Window,
+    roof: Option<&[f64]>,
+    nodes: &[Node],
+    next: &mut [Node],
+    flow: &[NodeFlow],
+    border: &mut Border,
+    dep: &mut [f64],
+    c: &mut FlowCounters,
+) {
+    displace_with(
+        win, h, dt, flow_on, excavation, contact, cbox, roof, nodes, next, flow, border, dep, c,
+        true,
+    )
+}
+
+/// [`displace`] with the spread kernel chosen (`avx2`: the CPU supports AVX2).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn displace_with(
+    win: &Window,
+    h: f64,
+    dt: f64,
+    flow_on: bool,
+    excavation: Option<f64>,
+    contact: &[bool],
+    cbox: &Window,
+    roof: Option<&[f64]>,
+    nodes: &[Node],
+    next: &mut [Node],
+    flow: &[NodeFlow],
+    border: &mut Border,
+    dep: &mut [f64],
+    c: &mut FlowCounters,
+    avx2: bool,
+) {
     // `dep` holds only the last call's deposits, at its border nodes (the caller resizes it
     // with zeros): clearing those clears it all, without a pass over the window
     for &b in &border.node {
@@ -382,7 +451,7 @@ pub fn displace(
             } else {
                 let dvh = dv * vh2 / v2;
                 let vhn = vh2.sqrt();
-                let placed = spread(win, h, border, k, [v[0] / vhn, v[1] / vhn], dvh);
+                let placed = spread(win, h, border, k, [v[0] / vhn, v[1] / vhn], dvh, avx2);
                 deposited += placed;
                 compacted += dv - placed;
                 if placed == 0.0 {
@@ -403,7 +472,7 @@ pub fn displace(
                 let vol = layer * h * h;
                 // into the excavation buffer (spread adds to `dep`; swapped in and out, no copy)
                 std::mem::swap(&mut border.dep, &mut border.exc);
-                let placed = spread(win, h, border, k, [v[0] / vhn, v[1] / vhn], vol);
+                let placed = spread(win, h, border, k, [v[0] / vhn, v[1] / vhn], vol, avx2);
                 std::mem::swap(&mut border.dep, &mut border.exc);
                 if placed > 0.0 {
                     next[k].z_ref -= layer;
