@@ -510,12 +510,16 @@ fn exceeds(a: f64, b: f64, rise: f64) -> bool {
 /// The steep marks of the interior nodes 1..n − 1 of a row (`h0`, n heights) with a row
 /// above it (`h1`): whether a node's pair east, north, north-east or north-west (`rises` in
 /// that order) exceeds its rise. `steep[0]` and `steep[n − 1]` are left as they are.
-fn mark_steep_inner(h0: &[f64], h1: &[f64], rises: [f64; 4], steep: &mut [u8]) {
+/// `avx2`: the CPU supports AVX2 (the AVX2 kernel is used).
+#[inline(always)]
+fn mark_steep_inner(h0: &[f64], h1: &[f64], rises: [f64; 4], steep: &mut [u8], avx2: bool) {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU supports AVX2 (checked just above).
+    if avx2 {
+        // SAFETY: `avx2` is true only on a CPU that supports AVX2 (see `erode`).
         return unsafe { mark_steep_inner_avx2(h0, h1, rises, steep) };
     }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = avx2;
     mark_steep_inner_kernel(h0, h1, rises, steep, 1)
 }
 
@@ -680,6 +684,59 @@ pub fn erode(
     scratch: &mut ErosionScratch,
     c: &mut FlowCounters,
 ) {
+    // the kernel chosen once per call, and the whole pass compiled for it (as `displace`)
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        return unsafe {
+            erode_avx2(
+                grid, win, h, tan_psi, up_b, step, roof, loose_only, scratch, c,
+            )
+        };
+    }
+    erode_with(
+        grid, win, h, tan_psi, up_b, step, roof, loose_only, scratch, c, false,
+    )
+}
+
+/// [`erode`] compiled with AVX2 enabled (the same IEEE operations: AVX2 brings no fused
+/// multiply–add), using the AVX2 steep-mark kernel.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+fn erode_avx2(
+    grid: &mut SoilGrid,
+    win: &Window,
+    h: f64,
+    tan_psi: f64,
+    up_b: [f64; 3],
+    step: u32,
+    roof: Option<(&Window, &[f64])>,
+    loose_only: bool,
+    scratch: &mut ErosionScratch,
+    c: &mut FlowCounters,
+) {
+    erode_with(
+        grid, win, h, tan_psi, up_b, step, roof, loose_only, scratch, c, true,
+    )
+}
+
+/// [`erode`] with the steep-mark kernel chosen (`avx2`: the CPU supports AVX2).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn erode_with(
+    grid: &mut SoilGrid,
+    win: &Window,
+    h: f64,
+    tan_psi: f64,
+    up_b: [f64; 3],
+    step: u32,
+    roof: Option<(&Window, &[f64])>,
+    loose_only: bool,
+    scratch: &mut ErosionScratch,
+    c: &mut FlowCounters,
+    avx2: bool,
+) {
     let ErosionScratch {
         nodes: scratch,
         flags,
@@ -792,7 +849,7 @@ pub fn erode(
                     let h1 = &heights[(lj + 1) * ni..][..ni];
                     // the interior nodes in one pass (all four partners inside), then the ends
                     if ni >= 3 {
-                        mark_steep_inner(h0, h1, rises, &mut steep[..ni]);
+                        mark_steep_inner(h0, h1, rises, &mut steep[..ni], avx2);
                     }
                     for li in [0, ni - 1] {
                         let a = h0[li];
@@ -965,6 +1022,14 @@ mod tests {
         println!("next_marked agreed with the one-by-one scan in {cases} cases");
     }
 
+    /// Whether the AVX2 kernels run here.
+    fn avx2_detected() -> bool {
+        #[cfg(target_arch = "x86_64")]
+        return std::arch::is_x86_feature_detected!("avx2");
+        #[cfg(not(target_arch = "x86_64"))]
+        false
+    }
+
     #[test]
     fn steep_marks_of_the_avx2_kernel_match_the_portable_ones() {
         // rows of every length 3..40 with heights on a coarse lattice (many pairs exactly at
@@ -988,7 +1053,8 @@ mod tests {
             let mut portable = vec![7u8; n];
             mark_steep_inner_kernel(&h0, &h1, rises, &mut portable, 1);
             let mut chosen = vec![7u8; n];
-            mark_steep_inner(&h0, &h1, rises, &mut chosen);
+            let avx2 = avx2_detected();
+            mark_steep_inner(&h0, &h1, rises, &mut chosen, avx2);
             assert_eq!(chosen, portable, "row of {n}: heights {h0:?} / {h1:?}");
             marked += portable.iter().filter(|&&m| m == 1).count();
         }
