@@ -290,7 +290,9 @@ impl ScmContact {
         }
     }
 
-    /// Stage 1: windows and z-buffers of every object.
+    /// Stage 1: windows and z-buffers of every object. (Inlined into the AVX2-compiled
+    /// evaluate, as into the portable one.)
+    #[inline(always)]
     fn geometry(&mut self, objects: &[ContactObject], kin: &Kinematics) {
         let h = self.cfg.spacing;
         let rot_bw = self.grid.rot_wb().inverse();
@@ -689,7 +691,9 @@ fn passive_face(
 /// Adds `value((q, i, j), patch)` of every contact node (dense index q, node (i, j), in
 /// `cnodes` order, one call each) into `sums[patch]`. The running sum stays in a register
 /// while the patch repeats (one patch in most steps), instead of a load and store per node:
-/// the same additions in the same order.
+/// the same additions in the same order. (Inlined into the AVX2-compiled evaluate, as
+/// into the portable one.)
+#[inline(always)]
 fn sum_by_patch(
     cnodes: &[(usize, i64, i64)],
     label: &[u32],
