@@ -40,7 +40,7 @@ use super::objects::Envelope;
 use super::{ContactModel, ContactObject, ObjectForce, ObjectKind};
 use crate::dynamics::Kinematics;
 use crate::scene::{ForceLaw, PressureDistribution, ScmOptions, SlipSinkage};
-use crate::terrain::{BaseShape, Node, Soil, SoilGrid};
+use crate::terrain::{BaseShape, Node, Soil, SoilGrid, TILE_SIZE};
 
 /// Time constant of the slip filter of slip-sinkage (s).
 const SLIP_FILTER_S: f64 = 0.2;
@@ -290,7 +290,9 @@ impl ScmContact {
         }
     }
 
-    /// Stage 1: windows and z-buffers of every object.
+    /// Stage 1: windows and z-buffers of every object. (Inlined into the AVX2-compiled
+    /// evaluate, as into the portable one.)
+    #[inline(always)]
     fn geometry(&mut self, objects: &[ContactObject], kin: &Kinematics) {
         let h = self.cfg.spacing;
         let rot_bw = self.grid.rot_wb().inverse();
@@ -686,18 +688,21 @@ fn passive_face(
     r.k_p * (r.unit_weight * d + load) + 2.0 * r.cohesion * r.k_p.sqrt()
 }
 
-/// Adds `value(q, patch)` of every contact node (dense index q, in `cnodes` order) into
-/// `sums[patch]`. The running sum stays in a register while the patch repeats (one patch
-/// in most steps), instead of a load and store per node: the same additions in the same
-/// order.
+/// Adds `value((q, i, j), patch)` of every contact node (dense index q, node (i, j), in
+/// `cnodes` order, one call each) into `sums[patch]`. The running sum stays in a register
+/// while the patch repeats (one patch in most steps), instead of a load and store per node:
+/// the same additions in the same order. (Inlined into the AVX2-compiled evaluate, as
+/// into the portable one.)
+#[inline(always)]
 fn sum_by_patch(
     cnodes: &[(usize, i64, i64)],
     label: &[u32],
     sums: &mut [f64],
-    value: impl Fn(usize, usize) -> f64,
+    mut value: impl FnMut(&(usize, i64, i64), usize) -> f64,
 ) {
     let mut run: Option<(usize, f64)> = None;
-    for &(q, _, _) in cnodes {
+    for node in cnodes {
+        let q = node.0;
         let l = label[q] as usize;
         let acc = match run {
             Some((rl, acc)) if rl == l => acc,
@@ -708,7 +713,7 @@ fn sum_by_patch(
                 sums[l]
             }
         };
-        run = Some((l, acc + value(q, l)));
+        run = Some((l, acc + value(node, l)));
     }
     if let Some((rl, acc)) = run {
         sums[rl] = acc;
@@ -751,8 +756,23 @@ fn base_pose(rot_bw: &Rotation3<f64>, pose_wo: &Isometry3<f64>) -> Isometry3<f64
     )
 }
 
-impl ContactModel for ScmContact {
-    fn evaluate(
+impl ScmContact {
+    /// [`ContactModel::evaluate`] compiled with AVX2 enabled.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn evaluate_avx2(
+        &mut self,
+        objects: &[ContactObject],
+        kin: &Kinematics,
+        dt: f64,
+        forces: &mut [ObjectForce],
+    ) {
+        self.evaluate_with(objects, kin, dt, forces)
+    }
+
+    /// The body of [`ContactModel::evaluate`].
+    #[inline(always)]
+    fn evaluate_with(
         &mut self,
         objects: &[ContactObject],
         kin: &Kinematics,
@@ -857,19 +877,33 @@ impl ContactModel for ScmContact {
             // the passes below visit only these
             o.cnodes.clear();
             let (mut xmin, mut xmax, mut ymin, mut ymax) = (i64::MAX, i64::MIN, i64::MAX, i64::MIN);
-            for (q, i, j, _) in hit_nodes(&o.win, &o.tri) {
-                let node = &o.nodes[q];
-                let phi = node.z_ref - o.z[q] - node.z_p;
-                o.phi[q] = phi;
-                if phi > 0.0 {
-                    o.contact[q] = true;
-                    o.cnodes.push((q, i, j));
-                    xmin = xmin.min(i);
-                    xmax = xmax.max(i);
-                    ymin = ymin.min(j);
-                    ymax = ymax.max(j);
-                    let z = (node.z_ref - o.z[q]).max(0.0);
-                    o.zn[q] = if n_exp == 1.0 { z } else { z.powf(n_exp) };
+            // (row by row over the window's buffers, each cut to the row once: a node the
+            // object does not cover costs one test)
+            let (ni, i0, j0) = (o.win.ni, o.win.i0, o.win.j0);
+            for lj in 0..o.win.nj {
+                let (r0, r1) = (lj * ni, (lj + 1) * ni);
+                let j = j0 + lj as i64;
+                let (tri, nodes, zb) = (&o.tri[r0..r1], &o.nodes[r0..r1], &o.z[r0..r1]);
+                let (phis, contact) = (&mut o.phi[r0..r1], &mut o.contact[r0..r1]);
+                let zn = &mut o.zn[r0..r1];
+                for li in 0..ni {
+                    if tri[li] == NO_HIT {
+                        continue;
+                    }
+                    let node = &nodes[li];
+                    let phi = node.z_ref - zb[li] - node.z_p;
+                    phis[li] = phi;
+                    if phi > 0.0 {
+                        let i = i0 + li as i64;
+                        contact[li] = true;
+                        o.cnodes.push((r0 + li, i, j));
+                        xmin = xmin.min(i);
+                        xmax = xmax.max(i);
+                        ymin = ymin.min(j);
+                        ymax = ymax.max(j);
+                        let z = (node.z_ref - zb[li]).max(0.0);
+                        zn[li] = if n_exp == 1.0 { z } else { z.powf(n_exp) };
+                    }
                 }
             }
             let any = !o.cnodes.is_empty();
@@ -910,10 +944,8 @@ impl ContactModel for ScmContact {
             let np = patch::label(&o.win, &o.contact, &mut o.label, labels);
             o.patches.clear();
             o.patches.resize(np, Patch::default());
-            // (every contact node is labelled)
-            for &(q, _, _) in &o.cnodes {
-                o.patches[o.label[q] as usize].nodes += 1;
-            }
+            // (every contact node is labelled: a patch's nodes are its runs')
+            patch::count_nodes(labels, &mut o.patches);
             let bbox = Window {
                 i0: xmin,
                 j0: ymin,
@@ -963,10 +995,16 @@ impl ContactModel for ScmContact {
             o.patch_k.clear();
             o.patch_k
                 .extend(o.patches.iter().map(|p| soil.bekker_k(p.b_eff).max(0.0)));
-            // mean Bekker pressure with γ = 1 per patch (the γ exponent needs it)
+            // mean Bekker pressure with γ = 1 per patch (the γ exponent needs it), and in the
+            // same pass the sums of the contact nodes' coordinates (their centroid, for γ)
             o.patch_sum.clear();
             o.patch_sum.resize(o.patches.len(), 0.0);
-            sum_by_patch(&o.cnodes, &o.label, &mut o.patch_sum, |q, l| {
+            let (mut cx, mut cy) = (0.0, 0.0);
+            sum_by_patch(&o.cnodes, &o.label, &mut o.patch_sum, |&(q, i, j), l| {
+                if seed_gamma {
+                    cx += i as f64;
+                    cy += j as f64;
+                }
                 o.patch_k[l] * o.zn[q]
             });
             let tb = Instant::now();
@@ -977,11 +1015,6 @@ impl ContactModel for ScmContact {
                 // γ is a smooth field over the patch: recompute it when the patch has moved
                 // more than `gamma_refresh` grid spacings or changed size, else carry the
                 // last field over by node and renormalise (the mean stays exactly 1)
-                let (mut cx, mut cy) = (0.0, 0.0);
-                for &(_, i, j) in &o.cnodes {
-                    cx += i as f64;
-                    cy += j as f64;
-                }
                 let total = o.patches.iter().map(|p| p.nodes).sum::<usize>().max(1) as f64;
                 let (cx, cy) = (cx / total, cy / total);
                 let c = &o.gamma_cache;
@@ -993,18 +1026,30 @@ impl ContactModel for ScmContact {
                     && (total - c.nodes as f64).abs() <= 0.02 * c.nodes as f64 + 1.0;
                 if reuse {
                     counters.gamma_reused += 1;
-                    for &(q, i, j) in &o.cnodes {
-                        o.gamma[q] = if c.win.contains(i, j) {
-                            let v = c.values[c.win.index(i, j)];
-                            if v > 0.0 { v } else { 1.0 }
-                        } else {
-                            1.0
-                        };
-                    }
-                    // mean exactly 1 per patch (one pass for the sums, one for the division)
+                    // the contact nodes run in dense order: each row's start in the carried
+                    // field is found once per row (the same values as testing each node
+                    // against its window)
+                    let cw = c.win;
+                    let (ci0, ci1) = (cw.i0, cw.i0 + cw.ni as i64);
+                    let mut row: (i64, Option<usize>) = (i64::MIN, None);
+                    // mean exactly 1 per patch (one pass for the values and their sums, one
+                    // for the division)
                     o.patch_sum.clear();
                     o.patch_sum.resize(o.patches.len(), 0.0);
-                    sum_by_patch(&o.cnodes, &o.label, &mut o.patch_sum, |q, _| o.gamma[q]);
+                    sum_by_patch(&o.cnodes, &o.label, &mut o.patch_sum, |&(q, i, j), _| {
+                        if j != row.0 {
+                            let inside = j >= cw.j0 && j < cw.j0 + cw.nj as i64;
+                            row = (j, inside.then(|| (j - cw.j0) as usize * cw.ni));
+                        }
+                        o.gamma[q] = match row.1 {
+                            Some(start) if i >= ci0 && i < ci1 => {
+                                let v = c.values[start + (i - ci0) as usize];
+                                if v > 0.0 { v } else { 1.0 }
+                            }
+                            _ => 1.0,
+                        };
+                        o.gamma[q]
+                    });
                     for (sum, p) in o.patch_sum.iter_mut().zip(&o.patches) {
                         *sum /= p.nodes.max(1) as f64;
                     }
@@ -1337,6 +1382,26 @@ impl ContactModel for ScmContact {
         counters.time_pressure_s += t_press;
         counters.time_forces_s += t_force;
     }
+}
+
+impl ContactModel for ScmContact {
+    fn evaluate(
+        &mut self,
+        objects: &[ContactObject],
+        kin: &Kinematics,
+        dt: f64,
+        forces: &mut [ObjectForce],
+    ) {
+        // compiled with AVX2 where the CPU has it (three-operand instructions: fewer register
+        // copies in the node loops); AVX2 brings no fused multiply–add, so the same IEEE
+        // operations
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            return unsafe { self.evaluate_avx2(objects, kin, dt, forces) };
+        }
+        self.evaluate_with(objects, kin, dt, forces)
+    }
 
     fn commit(&mut self) {
         let t0 = Instant::now();
@@ -1376,39 +1441,72 @@ impl ContactModel for ScmContact {
             } else {
                 o.dep.fill(0.0);
             }
-            // one pass: a node's new state, then its deposit (nodes are distinct, so this is
-            // the order of the two separate passes it replaces); max_ref is a maximum over
-            // the same values
-            for (q, i, j) in o.win.nodes() {
-                // a node not staged is unchanged (its proposed state is the committed one)
-                let staged = o.staged[q];
-                let changed = staged && o.next[q] != o.nodes[q];
-                let dep = o.dep[q];
-                if changed || dep != 0.0 {
-                    let node = self.grid.node_mut(i, j);
-                    if changed {
-                        *node = o.next[q];
-                        self.counters.committed_nodes += 1;
+            // node by node in dense order: its new state, then its deposit (nodes are
+            // distinct, so this is the order of two separate passes); max_ref is a maximum
+            // over the same values. By tile segments of each row: what each node of a segment
+            // takes is found first, then the segment's nodes in the grid once if any takes
+            // something (no other tile is touched in between, so the same tiles are allocated
+            // in the same order as with a grid look-up per node)
+            const CHANGED: u8 = 1;
+            const DEPOSIT: u8 = 2;
+            let (ni, i0, j0) = (o.win.ni, o.win.i0, o.win.j0);
+            let mut takes = [0u8; TILE_SIZE];
+            // (the running maximum and count in locals: the same comparisons in the same order)
+            let (mut max_ref, mut committed) = (self.max_ref, 0);
+            for lj in 0..o.win.nj {
+                let j = j0 + lj as i64;
+                let mut li = 0;
+                while li < ni {
+                    let i = i0 + li as i64;
+                    let len = SoilGrid::segment_len(i, ni - li);
+                    let q = lj * ni + li..lj * ni + li + len;
+                    let (staged, next) = (&o.staged[q.clone()], &o.next[q.clone()]);
+                    let (nodes, dep) = (&o.nodes[q.clone()], &o.dep[q]);
+                    let takes = &mut takes[..len];
+                    let mut any = 0;
+                    for m in 0..len {
+                        // a node not staged is unchanged (its proposed state is the committed
+                        // one)
+                        let changed = staged[m] && next[m] != nodes[m];
+                        takes[m] = if changed { CHANGED } else { 0 }
+                            | if dep[m] != 0.0 { DEPOSIT } else { 0 };
+                        any |= takes[m];
                     }
-                    if dep != 0.0 {
-                        node.z_ref += dep;
-                        if opts.loose_deposits {
-                            node.loose += dep;
+                    let mut seg = (any != 0).then(|| self.grid.segment_mut(i, j, len));
+                    for m in 0..len {
+                        let t = takes[m];
+                        if let Some(grid_nodes) = seg.as_deref_mut()
+                            && t != 0
+                        {
+                            let node = &mut grid_nodes[m];
+                            if t & CHANGED != 0 {
+                                *node = next[m];
+                                committed += 1;
+                            }
+                            if t & DEPOSIT != 0 {
+                                node.z_ref += dep[m];
+                                if opts.loose_deposits {
+                                    node.loose += dep[m];
+                                }
+                                if node.z_ref > max_ref {
+                                    max_ref = node.z_ref;
+                                }
+                            }
                         }
-                        if node.z_ref > self.max_ref {
-                            self.max_ref = node.z_ref;
+                        let z_ref = if staged[m] {
+                            next[m].z_ref
+                        } else {
+                            nodes[m].z_ref
+                        };
+                        if z_ref > max_ref {
+                            max_ref = z_ref;
                         }
                     }
-                }
-                let z_ref = if staged {
-                    o.next[q].z_ref
-                } else {
-                    o.nodes[q].z_ref
-                };
-                if z_ref > self.max_ref {
-                    self.max_ref = z_ref;
+                    li += len;
                 }
             }
+            self.max_ref = max_ref;
+            self.counters.committed_nodes += committed;
         }
         if opts.erosion {
             for k in 0..self.objs.len() {

@@ -101,6 +101,9 @@ pub struct Border {
     dep: Vec<f64>,
     /// The excavated part of it (m), kept apart: it is placed whole.
     exc: Vec<f64>,
+    /// Per column of the row being searched (scratch): a contact node in it, in the row
+    /// or a row beside it.
+    near: Vec<bool>,
 }
 
 impl Border {
@@ -120,7 +123,8 @@ impl Border {
 /// Spread `volume` over the border nodes ahead of direction `dir` (unit, base plane) from
 /// node `from`, adding heights to the border's deposits. The weight cos θ / d is
 /// (Δr · dir)⁺ / |Δr|²: no square roots. Returns the volume placed (0 when no border node
-/// lies ahead).
+/// lies ahead). `avx2`: the CPU supports AVX2 (the AVX2 kernel is used).
+#[inline(always)]
 fn spread(
     win: &Window,
     h: f64,
@@ -128,16 +132,19 @@ fn spread(
     from: usize,
     dir: [f64; 2],
     volume: f64,
+    avx2: bool,
 ) -> f64 {
     let (fi, fj) = ((from % win.ni) as f64, (from / win.ni) as f64);
     let n = border.node.len();
     let Border { x, y, w, dep, .. } = border;
     let (x, y, w, dep) = (&x[..n], &y[..n], &mut w[..n], &mut dep[..n]);
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU supports AVX2 (checked just above).
+    if avx2 {
+        // SAFETY: `avx2` is true only on a CPU that supports AVX2 (see `displace`).
         return unsafe { spread_avx2(x, y, fi, fj, dir, h, volume, w, dep) };
     }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = avx2;
     spread_kernel(x, y, fi, fj, dir, h, volume, w, dep)
 }
 
@@ -305,6 +312,71 @@ pub fn displace(
     dep: &mut [f64],
     c: &mut FlowCounters,
 ) {
+    // the kernel chosen once per call, and the whole pass compiled for it (the spread kernel
+    // inlined into it, not called through a dispatch per source node)
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        return unsafe {
+            displace_avx2(
+                win, h, dt, flow_on, excavation, contact, cbox, roof, nodes, next, flow, border,
+                dep, c,
+            )
+        };
+    }
+    displace_with(
+        win, h, dt, flow_on, excavation, contact, cbox, roof, nodes, next, flow, border, dep, c,
+        false,
+    )
+}
+
+/// [`displace`] compiled with AVX2 enabled (the same IEEE operations: AVX2 brings no fused
+/// multiply–add), using the AVX2 spread kernel.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+fn displace_avx2(
+    win: &Window,
+    h: f64,
+    dt: f64,
+    flow_on: bool,
+    excavation: Option<f64>,
+    contact: &[bool],
+    cbox: &Window,
+    roof: Option<&[f64]>,
+    nodes: &[Node],
+    next: &mut [Node],
+    flow: &[NodeFlow],
+    border: &mut Border,
+    dep: &mut [f64],
+    c: &mut FlowCounters,
+) {
+    displace_with(
+        win, h, dt, flow_on, excavation, contact, cbox, roof, nodes, next, flow, border, dep, c,
+        true,
+    )
+}
+
+/// [`displace`] with the spread kernel chosen (`avx2`: the CPU supports AVX2).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn displace_with(
+    win: &Window,
+    h: f64,
+    dt: f64,
+    flow_on: bool,
+    excavation: Option<f64>,
+    contact: &[bool],
+    cbox: &Window,
+    roof: Option<&[f64]>,
+    nodes: &[Node],
+    next: &mut [Node],
+    flow: &[NodeFlow],
+    border: &mut Border,
+    dep: &mut [f64],
+    c: &mut FlowCounters,
+    avx2: bool,
+) {
     // `dep` holds only the last call's deposits, at its border nodes (the caller resizes it
     // with zeros): clearing those clears it all, without a pass over the window
     for &b in &border.node {
@@ -325,17 +397,30 @@ pub fn displace(
     } else {
         (cj0.saturating_sub(1), (cj1 + 1).min(nj))
     };
+    // (by rows: which columns hold a contact node in the row or the rows beside it, then
+    // whether a node's column or a column beside it does: the same 3 × 3 test)
+    let (ca0, ca1) = (ri0.saturating_sub(1), (ri1 + 1).min(ni));
     for lj in rj0..rj1 {
         let (b0, b1) = (lj.saturating_sub(1), (lj + 1).min(nj - 1));
+        border.near.clear();
+        border.near.resize(ca0, false);
+        border
+            .near
+            .extend_from_slice(&contact[b0 * ni + ca0..b0 * ni + ca1]);
+        for b in b0 + 1..=b1 {
+            let row = &contact[b * ni + ca0..b * ni + ca1];
+            for (n, &c) in border.near[ca0..ca1].iter_mut().zip(row) {
+                *n |= c;
+            }
+        }
+        let row = &contact[lj * ni..(lj + 1) * ni];
         for li in ri0..ri1 {
-            let k = lj * ni + li;
-            if contact[k] {
+            if row[li] {
                 continue;
             }
             let (a0, a1) = (li.saturating_sub(1), (li + 1).min(ni - 1));
-            let touches = (b0..=b1).any(|b| contact[b * ni + a0..=b * ni + a1].contains(&true));
-            if touches {
-                border.push(k, li, lj);
+            if border.near[a0] | border.near[li] | border.near[a1] {
+                border.push(lj * ni + li, li, lj);
             }
         }
     }
@@ -366,7 +451,7 @@ pub fn displace(
             } else {
                 let dvh = dv * vh2 / v2;
                 let vhn = vh2.sqrt();
-                let placed = spread(win, h, border, k, [v[0] / vhn, v[1] / vhn], dvh);
+                let placed = spread(win, h, border, k, [v[0] / vhn, v[1] / vhn], dvh, avx2);
                 deposited += placed;
                 compacted += dv - placed;
                 if placed == 0.0 {
@@ -387,7 +472,7 @@ pub fn displace(
                 let vol = layer * h * h;
                 // into the excavation buffer (spread adds to `dep`; swapped in and out, no copy)
                 std::mem::swap(&mut border.dep, &mut border.exc);
-                let placed = spread(win, h, border, k, [v[0] / vhn, v[1] / vhn], vol);
+                let placed = spread(win, h, border, k, [v[0] / vhn, v[1] / vhn], vol, avx2);
                 std::mem::swap(&mut border.dep, &mut border.exc);
                 if placed > 0.0 {
                     next[k].z_ref -= layer;
@@ -415,6 +500,130 @@ pub fn displace(
     c.residual = c.residual.max((displaced - compacted - deposited).abs());
 }
 
+/// Whether a pair with heights `a`, `b` is steeper than its `rise`: its excess |a − b| − rise
+/// is positive (the pair test's own expression).
+#[inline(always)]
+fn exceeds(a: f64, b: f64, rise: f64) -> bool {
+    (a - b).abs() - rise > 0.0
+}
+
+/// The steep marks of the interior nodes 1..n − 1 of a row (`h0`, n heights) with a row
+/// above it (`h1`): whether a node's pair east, north, north-east or north-west (`rises` in
+/// that order) exceeds its rise. `steep[0]` and `steep[n − 1]` are left as they are.
+/// `avx2`: the CPU supports AVX2 (the AVX2 kernel is used).
+#[inline(always)]
+fn mark_steep_inner(h0: &[f64], h1: &[f64], rises: [f64; 4], steep: &mut [u8], avx2: bool) {
+    #[cfg(target_arch = "x86_64")]
+    if avx2 {
+        // SAFETY: `avx2` is true only on a CPU that supports AVX2 (see `erode`).
+        return unsafe { mark_steep_inner_avx2(h0, h1, rises, steep) };
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = avx2;
+    mark_steep_inner_kernel(h0, h1, rises, steep, 1)
+}
+
+/// [`mark_steep_inner`] from node `from` on, one node at a time.
+#[inline(always)]
+fn mark_steep_inner_kernel(h0: &[f64], h1: &[f64], rises: [f64; 4], steep: &mut [u8], from: usize) {
+    let n = steep.len().min(h0.len()).min(h1.len());
+    if n < 3 || from >= n - 1 {
+        return;
+    }
+    let inner = steep[from..n - 1]
+        .iter_mut()
+        .zip(&h0[from..n - 1])
+        .zip(&h0[from + 1..n])
+        .zip(&h1[from..n - 1])
+        .zip(&h1[from + 1..n])
+        .zip(&h1[from - 1..n - 2]);
+    for (((((s, &a), &e), &nn), &ne), &nw) in inner {
+        *s = (exceeds(a, e, rises[0])
+            | exceeds(a, nn, rises[1])
+            | exceeds(a, ne, rises[2])
+            | exceeds(a, nw, rises[3])) as u8;
+    }
+}
+
+/// [`mark_steep_inner`] written out in AVX2, four nodes at a time: the same IEEE operations
+/// (|Δ| by clearing the sign bit, as `f64::abs`; `>` as an ordered compare, false for NaN as
+/// the scalar test), so the same marks; the last nodes one at a time.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn mark_steep_inner_avx2(h0: &[f64], h1: &[f64], rises: [f64; 4], steep: &mut [u8]) {
+    use std::arch::x86_64::{
+        _CMP_GT_OQ, _mm256_andnot_pd, _mm256_cmp_pd, _mm256_loadu_pd, _mm256_movemask_pd,
+        _mm256_or_pd, _mm256_set1_pd, _mm256_setzero_pd, _mm256_sub_pd,
+    };
+    // byte k of EXPAND[b] is bit k of b: four marks from a compare's four sign bits
+    const EXPAND: [u32; 16] = {
+        let mut t = [0u32; 16];
+        let mut b = 0;
+        while b < 16 {
+            let mut k = 0;
+            while k < 4 {
+                t[b] |= (((b >> k) & 1) as u32) << (8 * k);
+                k += 1;
+            }
+            b += 1;
+        }
+        t
+    };
+    let n = steep.len().min(h0.len()).min(h1.len());
+    if n < 3 {
+        return;
+    }
+    let sign = _mm256_set1_pd(-0.0);
+    let zero = _mm256_setzero_pd();
+    let r = rises.map(|x| _mm256_set1_pd(x));
+    let mut li = 1;
+    // nodes li..li + 4 read heights up to li + 4 ≤ n − 1 in both rows
+    while li + 5 <= n {
+        // SAFETY: li − 1 ≥ 0 and li + 4 + 1 ≤ n, the length of h0 and h1
+        let (a, e, nn, ne, nw) = unsafe {
+            (
+                _mm256_loadu_pd(h0.as_ptr().add(li)),
+                _mm256_loadu_pd(h0.as_ptr().add(li + 1)),
+                _mm256_loadu_pd(h1.as_ptr().add(li)),
+                _mm256_loadu_pd(h1.as_ptr().add(li + 1)),
+                _mm256_loadu_pd(h1.as_ptr().add(li - 1)),
+            )
+        };
+        let over = |b, rise| {
+            let d = _mm256_andnot_pd(sign, _mm256_sub_pd(a, b));
+            _mm256_cmp_pd::<_CMP_GT_OQ>(_mm256_sub_pd(d, rise), zero)
+        };
+        let any = _mm256_or_pd(
+            _mm256_or_pd(over(e, r[0]), over(nn, r[1])),
+            _mm256_or_pd(over(ne, r[2]), over(nw, r[3])),
+        );
+        let bits = _mm256_movemask_pd(any) as usize & 15;
+        steep[li..li + 4].copy_from_slice(&EXPAND[bits].to_le_bytes());
+        li += 4;
+    }
+    mark_steep_inner_kernel(h0, h1, rises, steep, li);
+}
+
+/// The first index at or after `from` whose mark is not 0 (`marks.len()` if none), eight
+/// marks at a time.
+fn next_marked(marks: &[u8], from: usize) -> usize {
+    let mut k = from;
+    while let Some(bytes) = marks.get(k..k + 8) {
+        let Ok(word) = <[u8; 8]>::try_from(bytes) else {
+            break;
+        };
+        let w = u64::from_le_bytes(word);
+        if w != 0 {
+            return k + (w.trailing_zeros() / 8) as usize;
+        }
+        k += 8;
+    }
+    let rest = marks.get(k..).unwrap_or(&[]);
+    rest.iter()
+        .position(|&m| m != 0)
+        .map_or(marks.len(), |p| k + p)
+}
+
 /// Take a layer `t` off the top of a node's column: its loose soil goes first.
 fn take_loose(n: &mut Node, t: f64) {
     if t >= n.loose {
@@ -440,8 +649,11 @@ pub struct ErosionScratch {
     roofs: Vec<f64>,
     /// Per row: may it hold material (see [`erode`]).
     rows: Vec<bool>,
-    /// Per node of the row being swept: has it a pair steeper than tan ψ.
-    steep: Vec<bool>,
+    /// Per column: its term x up_x of the heights.
+    cols: Vec<f64>,
+    /// Per node of the row being swept: has it a pair steeper than tan ψ (1) or not (0);
+    /// bytes, so that [`next_marked`] reads eight at a time.
+    steep: Vec<u8>,
 }
 
 /// Flag: an object holds the node this step (it takes part in no pair).
@@ -472,12 +684,66 @@ pub fn erode(
     scratch: &mut ErosionScratch,
     c: &mut FlowCounters,
 ) {
+    // the kernel chosen once per call, and the whole pass compiled for it (as `displace`)
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2 (checked just above).
+        return unsafe {
+            erode_avx2(
+                grid, win, h, tan_psi, up_b, step, roof, loose_only, scratch, c,
+            )
+        };
+    }
+    erode_with(
+        grid, win, h, tan_psi, up_b, step, roof, loose_only, scratch, c, false,
+    )
+}
+
+/// [`erode`] compiled with AVX2 enabled (the same IEEE operations: AVX2 brings no fused
+/// multiply–add), using the AVX2 steep-mark kernel.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+fn erode_avx2(
+    grid: &mut SoilGrid,
+    win: &Window,
+    h: f64,
+    tan_psi: f64,
+    up_b: [f64; 3],
+    step: u32,
+    roof: Option<(&Window, &[f64])>,
+    loose_only: bool,
+    scratch: &mut ErosionScratch,
+    c: &mut FlowCounters,
+) {
+    erode_with(
+        grid, win, h, tan_psi, up_b, step, roof, loose_only, scratch, c, true,
+    )
+}
+
+/// [`erode`] with the steep-mark kernel chosen (`avx2`: the CPU supports AVX2).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn erode_with(
+    grid: &mut SoilGrid,
+    win: &Window,
+    h: f64,
+    tan_psi: f64,
+    up_b: [f64; 3],
+    step: u32,
+    roof: Option<(&Window, &[f64])>,
+    loose_only: bool,
+    scratch: &mut ErosionScratch,
+    c: &mut FlowCounters,
+    avx2: bool,
+) {
     let ErosionScratch {
         nodes: scratch,
         flags,
         heights,
         roofs,
         rows,
+        cols,
         steep,
     } = scratch;
     grid.read_window(win.i0, win.j0, win.ni, win.nj, scratch);
@@ -525,6 +791,9 @@ pub fn erode(
     flags.clear();
     heights.clear();
     rows.clear();
+    // the column terms x up_x of the heights, once per column
+    cols.clear();
+    cols.extend((0..ni).map(|li| li as f64 * h * up_b[0]));
     for (lj, nodes) in scratch.chunks_exact(ni).take(nj).enumerate() {
         let start = flags.len();
         flags.extend(
@@ -532,7 +801,14 @@ pub fn erode(
                 .iter()
                 .map(|n| has_material(n) | if n.stamp == step { HELD } else { 0 }),
         );
-        heights.extend(nodes.iter().enumerate().map(|(li, n)| height(n, li, lj)));
+        // (`height` with its column and row terms looked up: the same products and sums)
+        let y_up = lj as f64 * h * up_b[1];
+        heights.extend(
+            nodes
+                .iter()
+                .zip(&cols[..])
+                .map(|(n, &x_up)| x_up + y_up + (n.z_ref - n.z_p) * up_b[2]),
+        );
         let any = flags[start..].iter().fold(0, |a, &f| a | f);
         rows.push(any & MATERIAL != 0);
     }
@@ -548,7 +824,7 @@ pub fn erode(
     let rises = runs.map(|run| tan_psi * run);
     // (every entry is set for each row swept)
     steep.clear();
-    steep.resize(ni, false);
+    steep.resize(ni, 0);
     let mut moved_total = 0.0;
     let mut residual = 0.0_f64;
     let mut sweeps = 0;
@@ -569,24 +845,11 @@ pub fn erode(
             // marks of nodes up to li + 2 no longer hold and those are tested in full
             {
                 let h0 = &heights[lj * ni..][..ni];
-                let exceeds = |a: f64, b: f64, rise: f64| (a - b).abs() - rise > 0.0;
                 if next_row {
                     let h1 = &heights[(lj + 1) * ni..][..ni];
                     // the interior nodes in one pass (all four partners inside), then the ends
                     if ni >= 3 {
-                        let inner = steep[1..ni - 1]
-                            .iter_mut()
-                            .zip(&h0[1..ni - 1])
-                            .zip(&h0[2..])
-                            .zip(&h1[1..ni - 1])
-                            .zip(&h1[2..])
-                            .zip(&h1[..ni - 2]);
-                        for (((((s, &a), &e), &n), &ne), &nw) in inner {
-                            *s = exceeds(a, e, rises[0])
-                                | exceeds(a, n, rises[1])
-                                | exceeds(a, ne, rises[2])
-                                | exceeds(a, nw, rises[3]);
-                        }
+                        mark_steep_inner(h0, h1, rises, &mut steep[..ni], avx2);
                     }
                     for li in [0, ni - 1] {
                         let a = h0[li];
@@ -598,25 +861,30 @@ pub fn erode(
                         if li > 0 {
                             st |= exceeds(a, h1[li - 1], rises[3]);
                         }
-                        steep[li] = st;
+                        steep[li] = st as u8;
                     }
                 } else {
                     for (s, w) in steep[..ni - 1].iter_mut().zip(h0.windows(2)) {
-                        *s = exceeds(w[0], w[1], rises[0]);
+                        *s = exceeds(w[0], w[1], rises[0]) as u8;
                     }
-                    steep[ni - 1] = false;
+                    steep[ni - 1] = 0;
                 }
             }
             let mut stale_to = 0;
-            for li in 0..ni {
+            let mut next = 0;
+            while next < ni {
+                let li = next;
+                next += 1;
+                // no pair steeper than tan ψ (and no transfer since that was found): every
+                // pair below would be passed over, and so at every node up to the next one
+                // marked (no transfer happens in between)
+                if steep[li] == 0 && li >= stale_to {
+                    next = next_marked(&steep[..ni], next);
+                    continue;
+                }
                 let k = lj * ni + li;
                 // a node held by an object this step takes part in no pair
                 if flags[k] & HELD != 0 {
-                    continue;
-                }
-                // no pair steeper than tan ψ (and no transfer since that was found): every
-                // pair below would be passed over
-                if !steep[li] && li >= stale_to {
                     continue;
                 }
                 // no material at the node nor at any of its pair partners (read now: the
@@ -723,5 +991,73 @@ pub fn erode(
     if moved_total > 0.0 {
         // the nodes a transfer changed (the others are as read)
         grid.write_window_marked(win.i0, win.j0, win.ni, win.nj, scratch, flags, MOVED);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn next_marked_finds_the_same_node_as_a_scan_one_by_one() {
+        // every mark pattern of 19 nodes with up to two marks, from every start
+        let n = 19;
+        let mut cases = 0;
+        for a in 0..=n {
+            for b in a..=n {
+                let mut marks = vec![0u8; n];
+                for k in [a, b] {
+                    if k < n {
+                        marks[k] = 1;
+                    }
+                }
+                for from in 0..=n {
+                    let scan = (from..n).find(|&k| marks[k] != 0).unwrap_or(n);
+                    let found = next_marked(&marks, from);
+                    assert_eq!(found, scan, "marks at {a}, {b} (of {n}) from {from}");
+                    cases += 1;
+                }
+            }
+        }
+        println!("next_marked agreed with the one-by-one scan in {cases} cases");
+    }
+
+    /// Whether the AVX2 kernels run here.
+    fn avx2_detected() -> bool {
+        #[cfg(target_arch = "x86_64")]
+        return std::arch::is_x86_feature_detected!("avx2");
+        #[cfg(not(target_arch = "x86_64"))]
+        false
+    }
+
+    #[test]
+    fn steep_marks_of_the_avx2_kernel_match_the_portable_ones() {
+        // rows of every length 3..40 with heights on a coarse lattice (many pairs exactly at
+        // their rise: excess 0, not steep), a NaN and an infinity among them
+        let rises = [0.5, 0.25, 0.75, 0.75];
+        let mut seed = 12345_u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 33) % 8) as f64 * 0.25
+        };
+        let mut marked = 0;
+        for n in 3..40 {
+            let mut h0: Vec<f64> = (0..n).map(|_| next()).collect();
+            let h1: Vec<f64> = (0..n).map(|_| next()).collect();
+            if n > 10 {
+                h0[5] = f64::NAN;
+                h0[9] = f64::INFINITY;
+            }
+            let mut portable = vec![7u8; n];
+            mark_steep_inner_kernel(&h0, &h1, rises, &mut portable, 1);
+            let mut chosen = vec![7u8; n];
+            let avx2 = avx2_detected();
+            mark_steep_inner(&h0, &h1, rises, &mut chosen, avx2);
+            assert_eq!(chosen, portable, "row of {n}: heights {h0:?} / {h1:?}");
+            marked += portable.iter().filter(|&&m| m == 1).count();
+        }
+        println!("the kernels agreed on 37 rows ({marked} nodes marked steep)");
     }
 }
