@@ -1136,7 +1136,9 @@ impl ScmContact {
                     },
                 });
             // a node out of contact keeps its shear while the rim has travelled less than one
-            // node spacing past it (at least CONTACT_GRACE_STEPS steps)
+            // node spacing past it (at least CONTACT_GRACE_STEPS steps); the speed is the
+            // object's fastest surface point (|ω| times its bounding radius plus its origin's
+            // speed), so the grace is at most one spacing of travel
             let rim_speed = kin.angular_velocity(obj.body).norm() * obj.bounding_radius
                 + kin
                     .point_velocity(obj.body, &Point3::from(pose_wo.translation.vector))
