@@ -22,6 +22,7 @@ pub mod pressure;
 pub mod raster;
 pub mod shear;
 pub mod side_wall;
+pub mod simd;
 pub mod soil_flow;
 
 use std::time::Instant;
@@ -757,19 +758,6 @@ fn base_pose(rot_bw: &Rotation3<f64>, pose_wo: &Isometry3<f64>) -> Isometry3<f64
 }
 
 impl ScmContact {
-    /// [`ContactModel::evaluate`] compiled with AVX2 enabled.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn evaluate_avx2(
-        &mut self,
-        objects: &[ContactObject],
-        kin: &Kinematics,
-        dt: f64,
-        forces: &mut [ObjectForce],
-    ) {
-        self.evaluate_with(objects, kin, dt, forces)
-    }
-
     /// The body of [`ContactModel::evaluate`].
     #[inline(always)]
     fn evaluate_with(
@@ -1394,15 +1382,11 @@ impl ContactModel for ScmContact {
         dt: f64,
         forces: &mut [ObjectForce],
     ) {
-        // compiled with AVX2 where the CPU has it (three-operand instructions: fewer register
-        // copies in the node loops); AVX2 brings no fused multiply–add, so the same IEEE
-        // operations
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2 (checked just above).
-            return unsafe { self.evaluate_avx2(objects, kin, dt, forces) };
-        }
-        self.evaluate_with(objects, kin, dt, forces)
+        // compiled with AVX2 where the CPU has it (fewer register copies in the node loops)
+        simd::with_avx2(
+            #[inline(always)]
+            |_| self.evaluate_with(objects, kin, dt, forces),
+        )
     }
 
     fn commit(&mut self) {

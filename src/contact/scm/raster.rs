@@ -137,34 +137,11 @@ pub fn rasterise_posed(
     z: &mut [f64],
     tri: &mut [u32],
 ) {
-    // compiled with AVX2 where the CPU has it (three-operand instructions: fewer register
-    // copies); AVX2 brings no fused multiply–add, so the same IEEE operations
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU supports AVX2 (checked just above).
-        return unsafe {
-            rasterise_posed_avx2(mesh, verts_b, normals, candidates, pose_bo, h, win, z, tri)
-        };
-    }
-    rasterise_posed_with(mesh, verts_b, normals, candidates, pose_bo, h, win, z, tri)
-}
-
-/// [`rasterise_posed`] compiled with AVX2 enabled.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[allow(clippy::too_many_arguments)]
-fn rasterise_posed_avx2(
-    mesh: &TriMesh,
-    verts_b: &[Point3<f64>],
-    normals: &[Vector3<f64>],
-    candidates: &[u32],
-    pose_bo: &Isometry3<f64>,
-    h: f64,
-    win: &Window,
-    z: &mut [f64],
-    tri: &mut [u32],
-) {
-    rasterise_posed_with(mesh, verts_b, normals, candidates, pose_bo, h, win, z, tri)
+    // compiled with AVX2 where the CPU has it (fewer register copies)
+    super::simd::with_avx2(
+        #[inline(always)]
+        |_| rasterise_posed_with(mesh, verts_b, normals, candidates, pose_bo, h, win, z, tri),
+    )
 }
 
 /// The body of [`rasterise_posed`].

@@ -140,7 +140,7 @@ fn spread(
     let (x, y, w, dep) = (&x[..n], &y[..n], &mut w[..n], &mut dep[..n]);
     #[cfg(target_arch = "x86_64")]
     if avx2 {
-        // SAFETY: `avx2` is true only on a CPU that supports AVX2 (see `displace`).
+        // SAFETY: `avx2` is true only on a CPU that supports AVX2 (`simd::with_avx2`).
         return unsafe { spread_avx2(x, y, fi, fj, dir, h, volume, w, dep) };
     }
     #[cfg(not(target_arch = "x86_64"))]
@@ -314,46 +314,14 @@ pub fn displace(
 ) {
     // the kernel chosen once per call, and the whole pass compiled for it (the spread kernel
     // inlined into it, not called through a dispatch per source node)
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU supports AVX2 (checked just above).
-        return unsafe {
-            displace_avx2(
+    super::simd::with_avx2(
+        #[inline(always)]
+        |avx2| {
+            displace_with(
                 win, h, dt, flow_on, excavation, contact, cbox, roof, nodes, next, flow, border,
-                dep, c,
+                dep, c, avx2,
             )
-        };
-    }
-    displace_with(
-        win, h, dt, flow_on, excavation, contact, cbox, roof, nodes, next, flow, border, dep, c,
-        false,
-    )
-}
-
-/// [`displace`] compiled with AVX2 enabled (the same IEEE operations: AVX2 brings no fused
-/// multiply–add), using the AVX2 spread kernel.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[allow(clippy::too_many_arguments)]
-fn displace_avx2(
-    win: &Window,
-    h: f64,
-    dt: f64,
-    flow_on: bool,
-    excavation: Option<f64>,
-    contact: &[bool],
-    cbox: &Window,
-    roof: Option<&[f64]>,
-    nodes: &[Node],
-    next: &mut [Node],
-    flow: &[NodeFlow],
-    border: &mut Border,
-    dep: &mut [f64],
-    c: &mut FlowCounters,
-) {
-    displace_with(
-        win, h, dt, flow_on, excavation, contact, cbox, roof, nodes, next, flow, border, dep, c,
-        true,
+        },
     )
 }
 
@@ -515,7 +483,7 @@ fn exceeds(a: f64, b: f64, rise: f64) -> bool {
 fn mark_steep_inner(h0: &[f64], h1: &[f64], rises: [f64; 4], steep: &mut [u8], avx2: bool) {
     #[cfg(target_arch = "x86_64")]
     if avx2 {
-        // SAFETY: `avx2` is true only on a CPU that supports AVX2 (see `erode`).
+        // SAFETY: `avx2` is true only on a CPU that supports AVX2 (`simd::with_avx2`).
         return unsafe { mark_steep_inner_avx2(h0, h1, rises, steep) };
     }
     #[cfg(not(target_arch = "x86_64"))]
@@ -685,39 +653,13 @@ pub fn erode(
     c: &mut FlowCounters,
 ) {
     // the kernel chosen once per call, and the whole pass compiled for it (as `displace`)
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU supports AVX2 (checked just above).
-        return unsafe {
-            erode_avx2(
-                grid, win, h, tan_psi, up_b, step, roof, loose_only, scratch, c,
+    super::simd::with_avx2(
+        #[inline(always)]
+        |avx2| {
+            erode_with(
+                grid, win, h, tan_psi, up_b, step, roof, loose_only, scratch, c, avx2,
             )
-        };
-    }
-    erode_with(
-        grid, win, h, tan_psi, up_b, step, roof, loose_only, scratch, c, false,
-    )
-}
-
-/// [`erode`] compiled with AVX2 enabled (the same IEEE operations: AVX2 brings no fused
-/// multiply–add), using the AVX2 steep-mark kernel.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[allow(clippy::too_many_arguments)]
-fn erode_avx2(
-    grid: &mut SoilGrid,
-    win: &Window,
-    h: f64,
-    tan_psi: f64,
-    up_b: [f64; 3],
-    step: u32,
-    roof: Option<(&Window, &[f64])>,
-    loose_only: bool,
-    scratch: &mut ErosionScratch,
-    c: &mut FlowCounters,
-) {
-    erode_with(
-        grid, win, h, tan_psi, up_b, step, roof, loose_only, scratch, c, true,
+        },
     )
 }
 
