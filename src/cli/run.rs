@@ -34,10 +34,22 @@ pub struct Args {
     /// Print per-stage counters and timers.
     #[arg(long)]
     pub stats: bool,
+    /// Time between rows of series.csv (s); 0 writes every step.
+    #[arg(long, value_name = "S", default_value_t = 0.01, value_parser = non_negative)]
+    pub sample_interval: f64,
     /// Also run one level coarser (h, dt and mesh spacing × 2) and add a Richardson
     /// `error_estimate` (assumed order 1, stated) to the JSON and the summary.
     #[arg(long)]
     pub estimate_error: bool,
+}
+
+/// A finite number ≥ 0 (clap value parser).
+fn non_negative(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
+        Ok(x) => Err(format!("{x} is not a finite number ≥ 0")),
+        Err(e) => Err(format!("{text:?}: {e}")),
+    }
 }
 
 /// Apply `--set` overrides to a design and a scene.
@@ -189,7 +201,11 @@ pub fn run(args: &Args) -> Result<(), Error> {
     let out = if scene.fidelity.preset == regolith::scene::Preset::Analytic {
         regolith::scene::analytic::outcome(&model, &scene)?
     } else {
-        let sim = Simulation::new(&model, &scene, SimOptions::default())?;
+        let options = SimOptions {
+            sample_interval: args.sample_interval,
+            ..SimOptions::default()
+        };
+        let sim = Simulation::new(&model, &scene, options)?;
         if let Some(dir) = &args.out {
             // room for the series on top of the minimum, still before the work starts
             require_free_space(dir, MIN_FREE_BYTES + sim.series_bytes_estimate())?;

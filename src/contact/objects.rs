@@ -99,6 +99,14 @@ pub struct Envelope {
     /// Grouser thickness (m): the soil between grousers is modelled only on a grid that
     /// resolves it.
     pub thickness: f64,
+    /// Grouser height (m): the tip radius less the rim radius.
+    pub height: f64,
+    /// Number of grousers; grouser k's centre line lies at the wheel angle
+    /// θ = atan2(x, −z) = phase + 2π k / count + chevron |y| (rad; chevron = tan(arm) / r,
+    /// 0 for straight grousers).
+    pub count: u32,
+    pub phase: f64,
+    pub chevron: f64,
 }
 
 /// Whether an SCM grid of spacing `h` resolves grousers `thickness` thick (h ≤ thickness,
@@ -132,6 +140,14 @@ impl Envelope {
         let (t0, t1) = ((-b - sq) / (2.0 * a), (-b + sq) / (2.0 * a));
         let x = p + d * t0;
         (x.y.abs() <= self.half_width).then_some((t0, t1, x))
+    }
+
+    /// The gap holding object-frame point `p`: gap k lies between grousers k and k + 1.
+    pub fn gap(&self, p: &Point3<f64>) -> usize {
+        let count = self.count.max(1) as usize;
+        let pitch = std::f64::consts::TAU / count as f64;
+        let theta = p.x.atan2(-p.z) - self.phase - self.chevron * p.y.abs();
+        ((theta.rem_euclid(std::f64::consts::TAU) / pitch) as usize).min(count - 1)
     }
 }
 
@@ -405,6 +421,13 @@ pub fn build_objects(
                 radius: w.params.radius + g.height,
                 half_width: 0.5 * w.params.width,
                 thickness: g.thickness,
+                height: g.height,
+                count: g.count,
+                phase: surface.grouser_phase,
+                chevron: match g.shape {
+                    GrouserShape::Chevron => g.chevron_angle.tan() / w.params.radius,
+                    GrouserShape::Straight => 0.0,
+                },
             });
         }
         obj.wheel = Some(surface);

@@ -115,6 +115,10 @@ pub struct ScmOptions {
     /// of 421 N); whole rovers at their default grids (coarser than their grousers, which are
     /// then their tip cylinders) are not affected.
     pub passive_faces: bool,
+    /// The soil between two grousers is carried with the wheel once the rim between them
+    /// presses soil, and presses on the soil beneath at the tip cylinder (`contact::scm`,
+    /// `fill_gaps`), on a grid that resolves the grousers. Default true.
+    pub gap_fill: bool,
     /// Loose deposits (`PressureLaw::stress_loose`, `soil_flow`): soil deposited or eroded
     /// onto a node stays loose (its own Bekker law, pressed out of the node's top) until
     /// pressed through; only loose soil erodes; deposits and erosion keep out of the room
@@ -517,6 +521,7 @@ fn resolve_scm(spec: &spec::ScmSpec, src: &SourceFile, errs: &mut Vec<InputError
         erosion: spec.erosion.unwrap_or(true),
         side_walls: spec.side_walls.unwrap_or(false),
         passive_faces: spec.passive_faces.unwrap_or(true),
+        gap_fill: spec.gap_fill.unwrap_or(true),
         loose_deposits: spec.loose_deposits.unwrap_or(true),
         slip_sinkage: [
             SlipSinkage::Off,

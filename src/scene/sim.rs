@@ -421,7 +421,9 @@ impl<'a> Simulation<'a> {
         if !self.options.record_series {
             return 0;
         }
-        let rows = (self.timing.duration / self.options.sample_interval).ceil() + 1.0;
+        // (a row per step at most: an interval of 0 writes every step)
+        let interval = self.options.sample_interval.max(self.dt);
+        let rows = (self.timing.duration / interval).ceil() + 1.0;
         (rows * self.series.names.len() as f64 * 20.0) as u64
     }
 

@@ -198,11 +198,15 @@ pub struct ScmSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub side_walls: Option<bool>,
     /// Steep faces (grousers, walls) press the soil beside them at most with its passive
-    /// earth pressure. Default false.
+    /// earth pressure. Default true.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub passive_faces: Option<bool>,
+    /// The soil between grousers is carried with the wheel once the rim presses it.
+    /// Default true.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gap_fill: Option<bool>,
     /// Deposited and eroded soil stays loose until pressed, and keeps out of the room under
-    /// an object. Default false.
+    /// an object. Default true.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub loose_deposits: Option<bool>,
 }

@@ -281,9 +281,13 @@ fn a_simulation_forced_to_fail_mid_run_scores_infinity_is_reported_and_the_run_c
          [solver]\nkind = \"grid\"\nbudget = 4\npopulation = 4\n\
          [finalists]\ncount = 1\n[sensitivity]\nenabled = false\n",
         single_wheel(),
-        // a grid that resolves the 10 mm grousers (on a coarser one the wheel is their tip
-        // cylinder, which does not diverge at dt = 0.02 s)
-        wheel_scene(3.0, 2.0, 0.01, 0.1)
+        // a grid that resolves the 10 mm grousers and the wheel on its grouser tips alone
+        // (gap fill off): on a coarser grid the wheel is their tip cylinder, and with its
+        // gaps full of soil it bears on that cylinder too, and neither diverges at dt = 0.02 s
+        wheel_scene(3.0, 2.0, 0.01, 0.1).replace(
+            "\"rig.ramp=0.3\"",
+            "\"rig.ramp=0.3\", \"scm.gap_fill=false\""
+        )
     );
     let (obj, dir) = objective("failures", &text);
     let r = run(&obj, &options(&dir, "out", 2)).unwrap();

@@ -439,41 +439,68 @@ fn check_gain_band(soil: &str, cohesion: f64, held: &[f64]) {
     assert!(failures.is_empty(), "{soil}: {}", failures.join("; "));
 }
 
-/// mss-d (c = 13.4 Pa, φ = 32°) holds the band at s = 0.5 and 0.7, not yet at 0.9. Measured
-/// (δ = 21.3°, W = the rig's weight): gains +0.14 and +0.10 at s = 0.5 and 0.7 against
-/// tan φ − tan δ = 0.234; the smooth wheel pulls DP/W 0.26–0.28, below tan δ = 0.39. At
-/// s = 0.9 the grousered wheel digs in (99 mm against the smooth wheel's 26 mm: it excavates
-/// and its flanks, held to the passive pressure, lose their grip on the hole's walls) and
-/// loses 0.14 W: open (issue 7).
+/// mss-d (c = 13.4 Pa, φ = 32°) holds the band at all three slips. Measured (δ = 21.3°,
+/// W = the rig's weight, `scm.gap_fill` on): gains +0.139, +0.135 and +0.035 at s = 0.5, 0.7
+/// and 0.9 against tan φ − tan δ = 0.234; the smooth wheel pulls DP/W 0.26–0.28, below
+/// tan δ = 0.39. At s = 0.9 the grousered wheel carries the soil between its grousers out
+/// behind it and digs in (62 mm against the smooth wheel's 26 mm), so its gain is small.
+/// Without the gap fill it stood on its grouser tips, dug to 99 mm and lost 0.14 W.
 #[test]
 fn grousers_raise_drawbar_pull_on_mss_d_within_the_stated_band() {
-    check_gain_band("mss-d", 13.4, &[0.9]);
+    check_gain_band("mss-d", 13.4, &[]);
 }
 
-/// The runaway of a grousered wheel slipping at 90 % on mss-d, and what ends it
-/// (`scm.passive_faces`, on by default). Without it the grousers dig a hole whose walls the
-/// Bekker law holds at the column's strength at that depth (100–200 kPa on a grouser's
-/// face), and the wheel pulls DP/W = 1.53 (317 N, 95 N·m; measured), far above
-/// tan φ + c A / W = 0.63. With the face held to the passive earth pressure of the soil it
-/// pushes (the default, loose deposits on): 51 N (DP/W 0.25, 24 N·m), below T / r_tip and
-/// below the Coulomb limit tan φ + c A / W plus the passive resistance of the grouser faces
-/// (Rankine with the wheel's ground pressure as surcharge, bounded here by 0.2 W); the
-/// wheel digs in (slip-sinkage, 103 mm) rather than running away. With the loose deposits
-/// off, 103 N (DP/W 0.50): DP is not bounded by T / r_tip in general (96.5 N there; the
-/// normal resultant lies behind the axle of a wheel that digs in at the rear).
+/// The runaway of a grousered wheel slipping at 90 % on mss-d, and what ends it. With
+/// neither the gap fill nor the passive faces, the grousers dig a hole whose walls the Bekker
+/// law holds at the column's strength at that depth (100–200 kPa on a grouser's face), and
+/// the wheel pulled DP/W = 1.53 (317 N, 95 N·m; measured), far above tan φ + c A / W = 0.63.
+/// Holding the faces to the passive earth pressure of the soil they push
+/// (`scm.passive_faces`, Rankine with the wheel's ground pressure as surcharge) ended it:
+/// DP/W 0.25, the wheel standing on its tips and digging in (103 mm). With the soil carried
+/// between the grousers (`scm.gap_fill`, on by default) the gaps bear on the tip cylinder:
+/// measured DP/W 0.32 (67 N, 26 N·m, 62 mm), 0.36 without the passive faces, 0.52 with the
+/// loose deposits off. Each case on by default or with one switch off stays below the
+/// Coulomb limit tan φ + c A / W plus the passive resistance of the grouser faces (bounded
+/// here by 0.2 W) and pulls; the default also stays below T / r_tip. DP is not bounded by
+/// T / r_tip in general (the normal resultant lies behind the axle of a wheel that digs in
+/// at the rear).
 #[test]
 fn a_grousered_wheel_slipping_at_90_percent_is_held_to_coulomb_by_the_passive_faces() {
     let h = grouser_grid(1.0);
     let run = |scm: &str| drawbar_with("mss-d", 0.9, true, Some(h), None, scm);
-    let ((off, on), firm) = rayon::join(
-        || rayon::join(|| run("[scm]\npassive_faces = false\n"), || run("")),
-        || run("[scm]\nloose_deposits = false\n"),
+    let ((bare, tips), (on, firm)) = rayon::join(
+        || {
+            rayon::join(
+                || {
+                    run("[scm]
+passive_faces = false
+gap_fill = false
+")
+                },
+                || {
+                    run("[scm]
+gap_fill = false
+")
+                },
+            )
+        },
+        || {
+            rayon::join(
+                || run(""),
+                || {
+                    run("[scm]
+loose_deposits = false
+")
+                },
+            )
+        },
     );
     let r_tip = 0.26;
     let coulomb = 32f64.to_radians().tan() + 0.2;
     for (name, r) in [
-        ("passive faces off", &off),
-        ("default (passive faces, loose deposits)", &on),
+        ("gap fill and passive faces off", &bare),
+        ("gap fill off (passive faces on)", &tips),
+        ("default (gap fill, passive faces, loose deposits)", &on),
         ("loose deposits off", &firm),
     ] {
         eprintln!(
@@ -486,7 +513,11 @@ fn a_grousered_wheel_slipping_at_90_percent_is_held_to_coulomb_by_the_passive_fa
             r.sinkage * 1e3
         );
     }
-    for (name, r) in [("default", &on), ("loose deposits off", &firm)] {
+    for (name, r) in [
+        ("gap fill off", &tips),
+        ("default", &on),
+        ("loose deposits off", &firm),
+    ] {
         assert!(
             r.dp / r.load < coulomb,
             "{name}: DP/W {:.4} exceeds tan φ + 0.2 = {coulomb:.4}",
@@ -507,7 +538,8 @@ fn a_grousered_wheel_slipping_at_90_percent_is_held_to_coulomb_by_the_passive_fa
 }
 
 /// dry-sand (c = 1.04 kPa, φ = 28°) holds the band at all three slips (measured gains
-/// +0.25, +0.21, +0.26 at s = 0.5, 0.7, 0.9; the grousered wheel sinks 53, 83, 212 mm).
+/// +0.132, +0.118, +0.124 at s = 0.5, 0.7, 0.9; the grousered wheel sinks 44, 63, 126 mm,
+/// the smooth one 34, 42, 50 mm).
 #[test]
 fn grousers_raise_drawbar_pull_on_dry_sand_within_the_stated_band() {
     check_gain_band("dry-sand", 1.04e3, &[]);
@@ -534,8 +566,9 @@ fn grouser_grid(factor: f64) -> f64 {
 }
 
 /// Issue 7: under 5 % when the grid is refined once. Measured (s = 0.7, the default window
-/// of 8 pitches, loose deposits and passive faces on): mss-d 86.4 N at the normal 7.14 mm,
-/// 84.4 N at the fine 3.85 mm; dry-sand 99.3 and 99.1 N. Before the normal grid kept clear
+/// of 8 pitches, gap fill, loose deposits and passive faces on): mss-d 86.1 N at the normal
+/// 7.14 mm, 83.8 N at the fine 3.85 mm (2.7 %); dry-sand 78.7 and 81.5 N (3.4 %). Without
+/// the gap fill: mss-d 86.4 and 84.4 N, dry-sand 99.3 and 99.1 N. Before the normal grid kept clear
 /// of the grouser pitch it was 7.9 mm, p/h = 12.9, and mss-d pulled 5.3–7 % above the fine
 /// grid there (old soil flow).
 const GRID_TOLERANCE: f64 = 0.05;

@@ -94,6 +94,11 @@ pub struct ScmCounters {
     /// Node-steps of soil pressed by the rim between grousers (sheared at the tip radius by
     /// the soil's strength).
     pub gap_nodes: u64,
+    /// Node-steps whose rim gap was full of carried soil (pressed at the tip cylinder), the
+    /// soil the gaps took in and laid down (m³).
+    pub full_gap_nodes: u64,
+    pub gap_taken_m3: f64,
+    pub gap_laid_m3: f64,
     /// Object-steps whose γ was computed, and carried over.
     pub gamma_computed: u64,
     pub gamma_reused: u64,
@@ -163,6 +168,27 @@ struct ObjScratch {
     normals_w: NormalCache,
     /// Side-wall mobilisation, carried by node.
     walls: WallState,
+    /// A grousered wheel on a grid that resolves its grousers (`scm.gap_fill`): whether
+    /// each gap between grousers is full of soil it carries, and scratch (per gap: its rim
+    /// touched soil this step, some of its soil reaches the tip cylinder; per node: the
+    /// tip cylinder's height and the gap, for rim nodes).
+    gap_full: Vec<bool>,
+    gap_seen: Vec<(bool, bool, u32)>,
+    gap_node: Vec<(f64, u32)>,
+    /// Per rim node: the tip cylinder's height there at the last step, or now if higher; per
+    /// gap: whether it filled this step.
+    gap_last: Vec<f64>,
+    gap_new: Vec<bool>,
+    /// The soil each gap carries (m³); the nodes whose soil a gap took this step (written
+    /// back at commit); and the gaps that left the soil this step, with the thickness of soil
+    /// each lays on the nodes under it (m).
+    gap_load: Vec<f64>,
+    gap_taken: Vec<bool>,
+    gap_dump: Vec<(u32, f64)>,
+    /// The object's pose at the last step's `fill_gaps` (None: none yet), and the unit
+    /// vector (grid steps along i, j) pointing backward along its heading.
+    gap_pose: Option<Isometry3<f64>>,
+    gap_back: (f64, f64),
 }
 
 /// Each triangle's world normal n_w = `pose_wo.rotation` · (object normal) and its downward
@@ -569,6 +595,142 @@ fn flex_soil(
     o.flex_delta[seg]
 }
 
+/// Soil carried between grousers (`scm.gap_fill`, a grousered wheel on a grid that resolves
+/// its grousers). Once the rim between two grousers presses soil, the gap is full: the soil in
+/// it moves with the wheel (the grousers on either side carry it) until the gap leaves the
+/// soil, and it presses on the soil beneath at the tip cylinder, the shear surface of a lugged
+/// wheel (Wong, *Theory of Ground Vehicles*, §2.4; Bekker 1960). A height field fixed to the
+/// ground cannot carry that soil: the soil a slipping grouser sweeps out lands where the gap
+/// was, not in it, and the rim behind stands over an empty gap, so without this the wheel
+/// stands on its tips alone (8 % of the patch at 90 % slip on mss-d) and digs in.
+///
+/// So a full gap's rim nodes are hit at the tip cylinder below them (`o.z` lowered). The soil
+/// of those nodes that lay above the tip cylinder already before this step's motion (where
+/// the cylinder was at the last step; in a gap that fills this step, all the soil above it)
+/// is in the gap: it is taken into the gap's load, carried with the wheel (`o.nodes`
+/// lowered, the node written back at commit), not pressed. Pressing it would load soil that
+/// a grouser compacted before by up to a grouser height at once and kick the wheel off the
+/// ground. Only the cylinder's own motion into the soil presses it. A gap empties when none of
+/// its soil reaches within half a grouser height of the tip cylinder (it has left the soil
+/// behind the wheel); what it carried falls behind the wheel then (`o.gap_dump`, laid loose at
+/// commit, one footprint length behind the nodes under the gap: the exact volume, counted as
+/// `scm.gap.taken_m3` = `scm.gap.laid_m3` + `scm.gap.carried_m3`; at 90 % slip this is the
+/// grousered wheel's excavation). A gap whose rim has not reached the soil (a shallow sinkage,
+/// firm ground) keeps the grouser geometry, tips and flanks alone. Returns the node count of
+/// full gaps and the volume taken in (m³).
+#[allow(clippy::too_many_arguments)]
+fn fill_gaps(
+    o: &mut ObjScratch,
+    env: &Envelope,
+    on_grouser: &[bool],
+    pose_wo: &Isometry3<f64>,
+    rot_wb: &Rotation3<f64>,
+    n_base: &Vector3<f64>,
+    h: f64,
+    k_e: f64,
+) -> (u64, f64) {
+    let gaps = env.count as usize;
+    if o.gap_full.len() != gaps {
+        o.gap_full.clear();
+        o.gap_full.resize(gaps, false);
+        o.gap_load.clear();
+        o.gap_load.resize(gaps, 0.0);
+    }
+    o.gap_seen.clear();
+    o.gap_seen.resize(gaps, (false, false, 0));
+    o.gap_node.clear();
+    o.gap_node.resize(o.win.len(), (0.0, u32::MAX));
+    o.gap_last.resize(o.win.len(), 0.0);
+    o.gap_new.resize(gaps, false);
+    o.gap_taken.clear();
+    o.gap_taken.resize(o.win.len(), false);
+    o.gap_dump.clear();
+    let pose_ow = pose_wo.inverse();
+    let up_o = pose_ow.rotation * n_base;
+    // the last step's pose: where the tip cylinder was
+    let last = o.gap_pose.replace(*pose_wo).unwrap_or(*pose_wo);
+    let last_ow = last.inverse();
+    let up_last = last_ow.rotation * n_base;
+    let margin = 0.5 * env.height;
+    // backward along the heading (axle × up, rolling forward) in the base plane
+    let back_b = rot_wb.inverse() * (n_base.cross(&(pose_wo.rotation * Vector3::y())));
+    let norm = back_b.x.hypot(back_b.y);
+    o.gap_back = if norm > 1e-9 {
+        (back_b.x / norm, back_b.y / norm)
+    } else {
+        (-1.0, 0.0)
+    };
+    for (q, i, j, t) in hit_nodes(&o.win, &o.tri) {
+        if on_grouser.get(t as usize).copied().unwrap_or(true) {
+            continue;
+        }
+        let z_rim = o.z[q];
+        let p_w = Point3::from(rot_wb * Vector3::new(i as f64 * h, j as f64 * h, z_rim));
+        let Some((t_in, _, x_o)) = env.crossing(&(pose_ow * p_w), &up_o) else {
+            continue;
+        };
+        if t_in > 0.0 {
+            continue;
+        }
+        let z_tip = z_rim + t_in;
+        // the cylinder's height here at the last step (on the same vertical)
+        let z_last = env
+            .crossing(&(last_ow * p_w), &up_last)
+            .map_or(z_tip, |(t, _, _)| z_rim + t);
+        let g = env.gap(&x_o);
+        let surface = o.nodes[q].surface();
+        let seen = &mut o.gap_seen[g];
+        seen.0 |= surface > z_rim;
+        seen.1 |= surface > z_tip - margin;
+        seen.2 += 1;
+        o.gap_node[q] = (z_tip, g as u32);
+        o.gap_last[q] = z_last.max(z_tip);
+    }
+    for g in 0..gaps {
+        let (touched, in_soil, nodes) = o.gap_seen[g];
+        let full = touched || (o.gap_full[g] && in_soil);
+        o.gap_new[g] = full && !o.gap_full[g];
+        if o.gap_full[g] && !full && nodes > 0 && o.gap_load[g] > 0.0 {
+            // the gap has left the soil: its load falls on the nodes under it
+            let d = o.gap_load[g] / (nodes as f64 * h * h);
+            o.gap_dump.push((g as u32, d));
+            o.gap_load[g] = 0.0;
+        }
+        o.gap_full[g] = full;
+    }
+    let (mut filled, mut taken) = (0, 0.0);
+    for q in 0..o.gap_node.len() {
+        let (z_tip, g) = o.gap_node[q];
+        if g == u32::MAX || !o.gap_full[g as usize] {
+            continue;
+        }
+        o.z[q] = z_tip;
+        filled += 1;
+        let node = &mut o.nodes[q];
+        let level = if o.gap_new[g as usize] {
+            z_tip
+        } else {
+            o.gap_last[q]
+        };
+        // (less the elastic give of soil that touched the cylinder: it bears on it)
+        let give = if k_e.is_finite() {
+            node.sigma_y / k_e
+        } else {
+            0.0
+        };
+        let d = node.surface() - level - give;
+        if d > 0.0 {
+            node.z_ref -= d;
+            soil_flow::take_loose(node, d);
+            node.loose_sink = node.loose_sink.min(node.loose);
+            o.gap_load[g as usize] += d * h * h;
+            o.gap_taken[q] = true;
+            taken += d * h * h;
+        }
+    }
+    (filled, taken)
+}
+
 /// The nodes an object's rays hit — (dense index, i, j, hit triangle), in dense order —
 /// walked by rows of the hit buffer, so a node the object does not cover costs one test.
 fn hit_nodes<'a>(
@@ -623,7 +785,11 @@ impl GapShear<'_> {
         }
         let x_o = self.pose_ow * x_w;
         let rho = x_o.x.hypot(x_o.z);
-        if rho <= 0.0 || rho >= self.envelope.radius || x_o.y.abs() > self.envelope.half_width {
+        // (a full gap's rim node is hit on the tip cylinder itself: `fill_gaps`)
+        if rho <= 0.0
+            || rho > self.envelope.radius * (1.0 + 1e-9)
+            || x_o.y.abs() > self.envelope.half_width
+        {
             return None;
         }
         let (cx, cz) = (x_o.x / rho, x_o.z / rho);
@@ -836,6 +1002,28 @@ impl ScmContact {
             } else {
                 soil.n
             };
+            // soil carried between grousers: a full gap presses at the tip cylinder
+            if let (true, Some(env), Some(wheel)) = (
+                cfg.options.gap_fill,
+                obj.envelope.filter(|e| e.resolved_by(h)),
+                obj.wheel.as_ref(),
+            ) {
+                let (filled, taken) = fill_gaps(
+                    o,
+                    &env,
+                    &wheel.triangle_on_grouser,
+                    &pose_wo,
+                    &rot_wb,
+                    &n_base,
+                    h,
+                    law.k_e,
+                );
+                counters.full_gap_nodes += filled;
+                counters.gap_taken_m3 += taken;
+            } else {
+                o.gap_taken.clear();
+                o.gap_dump.clear();
+            }
             // a flexible rim gives under its contact pressure: each segment's deflection
             // solves k δ + c δ̇ = F(δ) against the soil (in series), and the surface it hits
             // moves up by δ / cos(tilt) at each node
@@ -1427,6 +1615,9 @@ impl ContactModel for ScmContact {
             } else {
                 o.dep.fill(0.0);
             }
+            // nodes whose soil a full gap took (`fill_gaps`) are written back even where
+            // nothing else changed them
+            let taken = &o.gap_taken[..];
             // node by node in dense order: its new state, then its deposit (nodes are
             // distinct, so this is the order of two separate passes); max_ref is a maximum
             // over the same values. By tile segments of each row: what each node of a segment
@@ -1447,13 +1638,15 @@ impl ContactModel for ScmContact {
                     let len = SoilGrid::segment_len(i, ni - li);
                     let q = lj * ni + li..lj * ni + li + len;
                     let (staged, next) = (&o.staged[q.clone()], &o.next[q.clone()]);
+                    let taken = taken.get(q.clone()).unwrap_or(&[]);
                     let (nodes, dep) = (&o.nodes[q.clone()], &o.dep[q]);
                     let takes = &mut takes[..len];
                     let mut any = 0;
                     for m in 0..len {
                         // a node not staged is unchanged (its proposed state is the committed
                         // one)
-                        let changed = staged[m] && next[m] != nodes[m];
+                        let changed = staged[m] && next[m] != nodes[m]
+                            || taken.get(m).copied().unwrap_or(false);
                         takes[m] = if changed { CHANGED } else { 0 }
                             | if dep[m] != 0.0 { DEPOSIT } else { 0 };
                         any |= takes[m];
@@ -1466,7 +1659,7 @@ impl ContactModel for ScmContact {
                         {
                             let node = &mut grid_nodes[m];
                             if t & CHANGED != 0 {
-                                *node = next[m];
+                                *node = if staged[m] { next[m] } else { nodes[m] };
                                 committed += 1;
                             }
                             if t & DEPOSIT != 0 {
@@ -1489,6 +1682,29 @@ impl ContactModel for ScmContact {
                         }
                     }
                     li += len;
+                }
+            }
+            // the soil of gaps that left the soil this step falls behind the wheel: each node
+            // under such a gap lays its share, loose, on the node one window length behind it
+            // (along the heading; outside the wheel's footprint, which the window holds)
+            if !o.gap_dump.is_empty() {
+                let (bi, bj) = o.gap_back;
+                let shift = (o.win.ni as f64 * bi.abs() + o.win.nj as f64 * bj.abs()).ceil();
+                let (si, sj) = ((shift * bi).round() as i64, (shift * bj).round() as i64);
+                for &(g, d) in &o.gap_dump {
+                    for (q, _, _) in o.win.nodes() {
+                        if o.gap_node[q].1 != g {
+                            continue;
+                        }
+                        let (li, lj) = ((q % o.win.ni) as i64, (q / o.win.ni) as i64);
+                        let node = self.grid.node_mut(i0 + li + si, j0 + lj + sj);
+                        node.z_ref += d;
+                        if opts.loose_deposits {
+                            node.loose += d;
+                        }
+                        max_ref = max_ref.max(node.z_ref);
+                        self.counters.gap_laid_m3 += d * h * h;
+                    }
                 }
             }
             self.max_ref = max_ref;
@@ -1559,6 +1775,13 @@ impl ContactModel for ScmContact {
             ("scm.passive_nodes".into(), c.passive_nodes as f64),
             ("scm.trapped_nodes".into(), c.trapped_nodes as f64),
             ("scm.gap_nodes".into(), c.gap_nodes as f64),
+            ("scm.full_gap_nodes".into(), c.full_gap_nodes as f64),
+            ("scm.gap.taken_m3".into(), c.gap_taken_m3),
+            ("scm.gap.laid_m3".into(), c.gap_laid_m3),
+            (
+                "scm.gap.carried_m3".into(),
+                self.objs.iter().flat_map(|o| &o.gap_load).sum::<f64>(),
+            ),
             ("scm.shared_nodes".into(), c.shared_nodes as f64),
             ("scm.committed_nodes".into(), c.committed_nodes as f64),
             ("scm.flow.displaced_m3".into(), self.flow.displaced),

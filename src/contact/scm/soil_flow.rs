@@ -593,7 +593,7 @@ fn next_marked(marks: &[u8], from: usize) -> usize {
 }
 
 /// Take a layer `t` off the top of a node's column: its loose soil goes first.
-fn take_loose(n: &mut Node, t: f64) {
+pub(super) fn take_loose(n: &mut Node, t: f64) {
     if t >= n.loose {
         n.loose = 0.0;
         n.loose_sink = 0.0;
