@@ -625,6 +625,86 @@ fn grousered_drawbar_pull_under_one_grid_refinement_and_over_two_window_lengths(
     }
 }
 
+/// The SCM counters of the grousered test wheel driven at slip `s` under 150 N on `soil` (a
+/// scene value: a name in quotes or an inline table) for `duration` seconds (resolved grid,
+/// default switches but the `scm` keys in `extra`).
+fn gap_counters(
+    soil: &str,
+    s: f64,
+    duration: f64,
+    extra: &str,
+) -> std::collections::HashMap<String, f64> {
+    use regolith::contact::ContactModel;
+    let d = Design::load(&repo_path("designs/single-wheel/single-wheel.toml")).unwrap();
+    let v: toml::Value =
+        toml::from_str::<toml::Table>(&format!("g = {GROUSERS}")).unwrap()["g"].clone();
+    let model = Model::compile(&d.with_key("wheel.grousers", v).unwrap()).unwrap();
+    let text = format!(
+        "gravity = 9.81\nduration = {duration}\nwindow = [{}, {duration}]\n[terrain]\n\
+         soil = {soil}\n[rig]\nkind = \"carriage\"\nslip = {s}\nload = 150.0\n\
+         speed = 0.2\nsettle = 1.0\nramp = 0.5\n[fidelity]\ngrid_spacing = {}\n[scm]\n{extra}\n",
+        duration - 1.0,
+        grouser_grid(1.0)
+    );
+    let scene = Scene::from_text(Path::new("inline-scene.toml"), &text).unwrap();
+    let options = SimOptions {
+        sample_interval: 0.0,
+        record_series: false,
+    };
+    let mut sim = Simulation::new(&model, &scene, options).unwrap();
+    let n = (sim.timing.duration / sim.dt).round() as usize;
+    for _ in 0..n {
+        sim.step().unwrap();
+    }
+    let counters = sim.scm().unwrap().counters().into_iter().collect();
+    let out = sim.finish();
+    assert!(out.complete(), "the run failed: {:?}", out.failure);
+    counters
+}
+
+/// `scm.gap_fill`: on mss-d at 90 % slip the rim presses the soil between the grousers, the
+/// gaps fill, and the soil they take in is carried and laid behind the wheel with its volume
+/// kept to round-off (taken = laid + still carried). On a firm soil (mss-d's strength with
+/// n = 1, k_φ = 2e8 Pa/m, no slip-sinkage; measured sinkage 4.1 mm at s = 0.5) the wheel
+/// sinks less than its 10 mm grousers: the rim never reaches the soil and no gap fills (the
+/// tips and flanks alone carry the wheel).
+#[test]
+fn the_soil_between_grousers_is_carried_and_laid_behind_and_a_shallow_wheel_fills_no_gap() {
+    let firm = r#"{ base = "mss-d", n = 1.0, k_c = 0.0, k_phi = 2e8 }"#;
+    let (heavy, light) = rayon::join(
+        || gap_counters("\"mss-d\"", 0.9, 4.0, ""),
+        || gap_counters(firm, 0.5, 3.0, "slip_sinkage = \"off\""),
+    );
+    let c = |m: &std::collections::HashMap<String, f64>, k: &str| m.get(k).copied().unwrap();
+    let (taken, laid, carried) = (
+        c(&heavy, "scm.gap.taken_m3"),
+        c(&heavy, "scm.gap.laid_m3"),
+        c(&heavy, "scm.gap.carried_m3"),
+    );
+    eprintln!(
+        "mss-d, s = 0.9: full-gap node-steps {}, taken {taken:.4e} m³, laid {laid:.4e} m³, \
+         carried {carried:.4e} m³; firm soil, s = 0.5: full-gap node-steps {}, gap node-steps {}",
+        c(&heavy, "scm.full_gap_nodes"),
+        c(&light, "scm.full_gap_nodes"),
+        c(&light, "scm.gap_nodes"),
+    );
+    assert!(
+        c(&heavy, "scm.full_gap_nodes") > 0.0,
+        "no gap filled on mss-d"
+    );
+    assert!(taken > 0.0 && laid > 0.0, "taken {taken:e}, laid {laid:e}");
+    assert!(
+        (taken - laid - carried).abs() <= 1e-12 * taken,
+        "volume: taken {taken:e} against laid + carried {:e}",
+        laid + carried
+    );
+    assert_eq!(
+        c(&light, "scm.full_gap_nodes"),
+        0.0,
+        "a gap filled on firm soil"
+    );
+}
+
 /// The shipped single-wheel drawbar scene (lunar-nominal, s = 0.2) for a rigid wheel or a
 /// flexible rim of stiffness `kr`, every step recorded.
 fn lunar_drawbar(kr: Option<f64>) -> Outcome {
