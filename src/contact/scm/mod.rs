@@ -626,6 +626,7 @@ fn fill_gaps(
     pose_wo: &Isometry3<f64>,
     rot_wb: &Rotation3<f64>,
     n_base: &Vector3<f64>,
+    omega_w: &Vector3<f64>,
     h: f64,
     k_e: f64,
 ) -> (u64, f64) {
@@ -647,13 +648,25 @@ fn fill_gaps(
     o.gap_dump.clear();
     let pose_ow = pose_wo.inverse();
     let up_o = pose_ow.rotation * n_base;
-    // the last step's pose: where the tip cylinder was
-    let last = o.gap_pose.replace(*pose_wo).unwrap_or(*pose_wo);
+    // the last step's pose: where the tip cylinder was (none after a jump of more than a
+    // grouser height, a rig restarted for a second pass: no history then)
+    let last = match o.gap_pose.replace(*pose_wo) {
+        Some(p) if (p.translation.vector - pose_wo.translation.vector).norm() < env.height => p,
+        _ => *pose_wo,
+    };
     let last_ow = last.inverse();
     let up_last = last_ow.rotation * n_base;
     let margin = 0.5 * env.height;
-    // backward along the heading (axle × up, rolling forward) in the base plane
-    let back_b = rot_wb.inverse() * (n_base.cross(&(pose_wo.rotation * Vector3::y())));
+    // where the gaps carry their soil: the rim's lowest point moves along ω × (−up) about
+    // the hub (backward for a wheel driving forward, forward in reverse); without spin,
+    // backward along the heading (axle × up)
+    let spin = omega_w.cross(&(-n_base));
+    let along = if spin.norm() > 1e-9 {
+        spin
+    } else {
+        n_base.cross(&(pose_wo.rotation * Vector3::y()))
+    };
+    let back_b = rot_wb.inverse() * along;
     let norm = back_b.x.hypot(back_b.y);
     o.gap_back = if norm > 1e-9 {
         (back_b.x / norm, back_b.y / norm)
@@ -1015,6 +1028,7 @@ impl ScmContact {
                     &pose_wo,
                     &rot_wb,
                     &n_base,
+                    &kin.angular_velocity(obj.body),
                     h,
                     law.k_e,
                 );
