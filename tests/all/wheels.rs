@@ -267,6 +267,20 @@ fn a_flexible_rim_on_a_flat_pcm_mesh_matches_the_segment_model_and_the_plane() {
 /// single-wheel rim (r = 0.25 m, b = 0.15 m; tip radius 0.26 m).
 const GROUSERS: &str = "{ count = 16, height = 0.01, thickness = 0.008 }";
 
+/// `scene` run with `model` over its whole duration, every step recorded if `record_series`.
+fn stepped<'a>(model: &'a Model, scene: &'a Scene, record_series: bool) -> Simulation<'a> {
+    let options = SimOptions {
+        sample_interval: 0.0,
+        record_series,
+    };
+    let mut sim = Simulation::new(model, scene, options).unwrap();
+    let n = (sim.timing.duration / sim.dt).round() as usize;
+    for _ in 0..n {
+        sim.step().unwrap();
+    }
+    sim
+}
+
 /// A driven single wheel at slip `s` on `soil` (g = 9.81, where mss-d and dry-sand were
 /// measured), 150 N dead load, ω r_ref = 0.2 m/s: (drawbar pull mean, its per-step series
 /// over the window, grid spacing, trapped-soil area per step).
@@ -327,15 +341,7 @@ ramp = 0.5
 {extra}"#
     );
     let scene = Scene::from_text(Path::new("inline-scene.toml"), &text).unwrap();
-    let options = SimOptions {
-        sample_interval: 0.0,
-        record_series: true,
-    };
-    let mut sim = Simulation::new(&model, &scene, options).unwrap();
-    let n = (sim.timing.duration / sim.dt).round() as usize;
-    for _ in 0..n {
-        sim.step().unwrap();
-    }
+    let sim = stepped(&model, &scene, true);
     let scm = sim.scm().unwrap();
     let spacing = scm.grid.spacing();
     let trapped_area =
@@ -647,19 +653,76 @@ fn gap_counters(
         grouser_grid(1.0)
     );
     let scene = Scene::from_text(Path::new("inline-scene.toml"), &text).unwrap();
-    let options = SimOptions {
-        sample_interval: 0.0,
-        record_series: false,
-    };
-    let mut sim = Simulation::new(&model, &scene, options).unwrap();
-    let n = (sim.timing.duration / sim.dt).round() as usize;
-    for _ in 0..n {
-        sim.step().unwrap();
-    }
+    let sim = stepped(&model, &scene, false);
     let counters = sim.scm().unwrap().counters().into_iter().collect();
     let out = sim.finish();
     assert!(out.complete(), "the run failed: {:?}", out.failure);
     counters
+}
+
+/// The soil the gaps of an exomars-size grousered wheel (r 0.1425 m, b 0.12 m, 12 grousers
+/// 8 × 3 mm) take in on mss-d at s = 0.3 on a 3 mm grid that resolves them, with the rim
+/// radial stiffness `k_r` (N/m per m of rim) and 48 segments, under 75 N (m³; the run must
+/// complete).
+fn flexible_gap_taken(k_r: f64) -> f64 {
+    use regolith::contact::ContactModel;
+    let d = Design::load(&repo_path("designs/single-wheel/single-wheel.toml")).unwrap();
+    let table = |t: &str| toml::from_str::<toml::Table>(&format!("g = {t}")).unwrap()["g"].clone();
+    let d = d
+        .with_key("wheel.radius", toml::Value::Float(0.1425))
+        .unwrap()
+        .with_key("wheel.width", toml::Value::Float(0.12))
+        .unwrap()
+        .with_key(
+            "wheel.grousers",
+            table("{ count = 12, height = 0.008, thickness = 0.003 }"),
+        )
+        .unwrap()
+        .with_key(
+            "wheel.flexible",
+            table(&format!(
+                "{{ radial_stiffness = {k_r}, damping = 1.37e3, segments = 48 }}"
+            )),
+        )
+        .unwrap();
+    let model = Model::compile(&d).unwrap();
+    let text = "gravity = 9.81\nduration = 3.0\nwindow = [2.5, 3.0]\n[terrain]\nsoil = \"mss-d\"\n\
+                [rig]\nkind = \"carriage\"\nslip = 0.3\nload = 75.0\nspeed = 0.2\nsettle = 1.0\n\
+                ramp = 0.5\n[fidelity]\ngrid_spacing = 0.003\n";
+    let scene = Scene::from_text(Path::new("inline-scene.toml"), text).unwrap();
+    let sim = stepped(&model, &scene, false);
+    let taken = sim
+        .scm()
+        .unwrap()
+        .counters()
+        .into_iter()
+        .find(|(k, _)| k == "scm.gap.taken_m3")
+        .map(|(_, v)| v)
+        .unwrap();
+    let out = sim.finish();
+    assert!(
+        out.complete(),
+        "k_r = {k_r}: the run failed: {:?}",
+        out.failure
+    );
+    taken
+}
+
+/// A flexible rim's full gaps take in the soil inside them, not the soil the deflected rim
+/// bears on. With the deflection left out of the gaps' reference the soft rim took the
+/// soil under every deflection increase: 16 times the stiff rim's volume here (4.5e-3
+/// against 2.8e-4 m³, measured), and an exomars rover on a 3 mm grid sank through its soil
+/// in 0.4 s. Measured now: soft rim (exomars' 5.26e5 N/m²) 2.00e-4 m³ against the stiff
+/// one's (× 1000) 1.79e-4 m³; asserted within 2 times.
+#[test]
+fn a_flexible_grousered_rim_takes_into_its_gaps_about_what_a_stiff_one_does() {
+    let (soft, stiff) = rayon::join(|| flexible_gap_taken(5.26e5), || flexible_gap_taken(5.26e8));
+    eprintln!("gap soil taken in: soft rim {soft:.4e} m³, stiff rim {stiff:.4e} m³");
+    assert!(stiff > 0.0, "the stiff rim's gaps took nothing");
+    assert!(
+        soft <= 2.0 * stiff,
+        "soft rim {soft:.4e} m³ against stiff {stiff:.4e} m³ (tolerance 2×)"
+    );
 }
 
 /// `scm.gap_fill`: on mss-d at 90 % slip the rim presses the soil between the grousers, the
@@ -715,15 +778,7 @@ fn lunar_drawbar(kr: Option<f64>) -> Outcome {
     let text =
         std::fs::read_to_string(repo_path("objectives/scenes/single-wheel-drawbar.toml")).unwrap();
     let scene = Scene::from_text(Path::new("single-wheel-drawbar.toml"), &text).unwrap();
-    let options = SimOptions {
-        sample_interval: 0.0,
-        record_series: true,
-    };
-    let mut sim = Simulation::new(&model, &scene, options).unwrap();
-    let n = (sim.timing.duration / sim.dt).round() as usize;
-    for _ in 0..n {
-        sim.step().unwrap();
-    }
+    let sim = stepped(&model, &scene, true);
     let out = sim.finish();
     assert!(out.complete(), "the run failed: {:?}", out.failure);
     out

@@ -37,7 +37,7 @@ use self::raster::{NO_HIT, Window, rasterise_posed};
 use self::shear::ShearLaw;
 use self::side_wall::{Rankine, WallState, WallWheel};
 use self::soil_flow::{FlowCounters, NodeFlow};
-use super::objects::Envelope;
+use super::objects::{Envelope, FlexRim};
 use super::{ContactModel, ContactObject, ObjectForce, ObjectKind};
 use crate::dynamics::Kinematics;
 use crate::scene::{ForceLaw, PressureDistribution, ScmOptions, SlipSinkage};
@@ -179,6 +179,11 @@ struct ObjScratch {
     /// gap: whether it filled this step.
     gap_last: Vec<f64>,
     gap_new: Vec<bool>,
+    /// A flexible rim's segment over each rim node and the cos of its tilt (its lift is
+    /// δ / cos), this step's and the last step's with the window it was taken over.
+    gap_lift: Vec<(u16, f64)>,
+    gap_lift_next: Vec<(u16, f64)>,
+    gap_lift_win: Window,
     /// The soil each gap carries (m³); the nodes whose soil a gap took this step (written
     /// back at commit); and the gaps that left the soil this step, with the thickness of soil
     /// each lays on the nodes under it (m).
@@ -454,7 +459,7 @@ impl ScmContact {
 /// deflection of the segment at the rim's lowest point.
 #[allow(clippy::too_many_arguments)]
 fn flex_soil(
-    flex: &super::objects::FlexRim,
+    flex: &FlexRim,
     o: &mut ObjScratch,
     obj: &ContactObject,
     kin: &Kinematics,
@@ -627,6 +632,8 @@ fn fill_gaps(
     rot_wb: &Rotation3<f64>,
     n_base: &Vector3<f64>,
     omega_w: &Vector3<f64>,
+    flex: Option<&FlexRim>,
+    normals: &[Vector3<f64>],
     h: f64,
     k_e: f64,
 ) -> (u64, f64) {
@@ -642,6 +649,8 @@ fn fill_gaps(
     o.gap_node.clear();
     o.gap_node.resize(o.win.len(), (0.0, u32::MAX));
     o.gap_last.resize(o.win.len(), 0.0);
+    o.gap_lift_next.clear();
+    o.gap_lift_next.resize(o.win.len(), (u16::MAX, 1.0));
     o.gap_new.resize(gaps, false);
     o.gap_taken.clear();
     o.gap_taken.resize(o.win.len(), false);
@@ -674,6 +683,19 @@ fn fill_gaps(
         (-1.0, 0.0)
     };
     for (q, i, j, t) in hit_nodes(&o.win, &o.tri) {
+        // a flexible rim stands higher by its segment's deflection, δ / cos of the facet's
+        // tilt, as `flex_soil` lifts it (grouser facets too)
+        let seg_cos = match flex {
+            Some(f) => {
+                let (_, down) = o
+                    .normals_w
+                    .get(o.pass, t, &pose_wo.rotation, normals, n_base);
+                let seg = f.triangle_segment.get(t as usize).copied().unwrap_or(0);
+                (seg, down.max(COS_75))
+            }
+            None => (u16::MAX, 1.0),
+        };
+        o.gap_lift_next[q] = seg_cos;
         if on_grouser.get(t as usize).copied().unwrap_or(true) {
             continue;
         }
@@ -690,14 +712,25 @@ fn fill_gaps(
         let z_last = env
             .crossing(&(last_ow * p_w), &up_last)
             .map_or(z_tip, |(t, _, _)| z_rim + t);
+        // `flex_delta` still holds the last step's δ (this step's is solved after): the
+        // last step's lift is exact with the facet that covered the node then, this step's
+        // is estimated with it
+        let lift_of =
+            |(seg, cos): (u16, f64)| o.flex_delta.get(seg as usize).copied().unwrap_or(0.0) / cos;
+        let lift = lift_of(seg_cos);
+        let lift_last = if o.gap_lift_win.contains(i, j) {
+            lift_of(o.gap_lift[o.gap_lift_win.index(i, j)])
+        } else {
+            lift
+        };
         let g = env.gap(&x_o);
         let surface = o.nodes[q].surface();
         let seen = &mut o.gap_seen[g];
-        seen.0 |= surface > z_rim;
-        seen.1 |= surface > z_tip - margin;
+        seen.0 |= surface > z_rim + lift;
+        seen.1 |= surface > z_tip + lift - margin;
         seen.2 += 1;
         o.gap_node[q] = (z_tip, g as u32);
-        o.gap_last[q] = z_last.max(z_tip);
+        o.gap_last[q] = (z_last + lift_last).max(z_tip + lift);
     }
     for g in 0..gaps {
         let (touched, in_soil, nodes) = o.gap_seen[g];
@@ -711,6 +744,8 @@ fn fill_gaps(
         }
         o.gap_full[g] = full;
     }
+    std::mem::swap(&mut o.gap_lift, &mut o.gap_lift_next);
+    o.gap_lift_win = o.win;
     let (mut filled, mut taken) = (0, 0.0);
     for q in 0..o.gap_node.len() {
         let (z_tip, g) = o.gap_node[q];
@@ -1029,6 +1064,8 @@ impl ScmContact {
                     &rot_wb,
                     &n_base,
                     &kin.angular_velocity(obj.body),
+                    obj.flex.as_ref(),
+                    &obj.normals,
                     h,
                     law.k_e,
                 );
