@@ -170,8 +170,8 @@ struct ObjScratch {
     walls: WallState,
     /// A grousered wheel on a grid that resolves its grousers (`scm.gap_fill`): whether
     /// each gap between grousers is full of soil it carries, and scratch (per gap: its rim
-    /// touched soil this step, some of its soil reaches the tip cylinder; per node: the
-    /// tip cylinder's height and the gap, for rim nodes).
+    /// touched soil this step, some of its soil reaches the tip cylinder, its rim nodes;
+    /// per rim node: the tip cylinder's height and the gap).
     gap_full: Vec<bool>,
     gap_seen: Vec<(bool, bool, u32)>,
     gap_node: Vec<(f64, u32)>,
@@ -186,12 +186,12 @@ struct ObjScratch {
     gap_lift_win: Window,
     /// The soil each gap carries (m³); the nodes whose soil a gap took this step (written
     /// back at commit); and the gaps that left the soil this step, with the thickness of soil
-    /// each lays on the nodes under it (m).
+    /// each node under the gap lays behind the wheel (m).
     gap_load: Vec<f64>,
     gap_taken: Vec<bool>,
     gap_dump: Vec<(u32, f64)>,
     /// The object's pose at the last step's `fill_gaps` (None: none yet), and the unit
-    /// vector (grid steps along i, j) pointing backward along its heading.
+    /// vector (grid steps along i, j) along which the gaps carry their soil out.
     gap_pose: Option<Isometry3<f64>>,
     gap_back: (f64, f64),
 }
@@ -737,7 +737,7 @@ fn fill_gaps(
         let full = touched || (o.gap_full[g] && in_soil);
         o.gap_new[g] = full && !o.gap_full[g];
         if o.gap_full[g] && !full && nodes > 0 && o.gap_load[g] > 0.0 {
-            // the gap has left the soil: its load falls on the nodes under it
+            // the gap has left the soil: its load falls out behind the wheel (at commit)
             let d = o.gap_load[g] / (nodes as f64 * h * h);
             o.gap_dump.push((g as u32, d));
             o.gap_load[g] = 0.0;
