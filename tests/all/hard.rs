@@ -13,7 +13,7 @@ use regolith::scene::sim::SimOptions;
 use regolith::scene::{Outcome, Scene, Simulation};
 use regolith::terrain::SoilGrid;
 
-use crate::support::{assert_abs, repo_path, write_design};
+use crate::support::{assert_abs, repo_path, toml_value, write_design};
 
 const G: f64 = 9.81;
 
@@ -540,10 +540,7 @@ fn a_rover_parked_on_45_degrees_slides_down_between_the_coulomb_and_frictionless
 #[test]
 fn a_grid_coarser_than_the_grouser_thickness_is_warned_about_and_the_run_stays_finite() {
     let mut d = design("single-wheel");
-    let g: toml::Value =
-        toml::from_str::<toml::Table>("g = { count = 16, height = 0.01, thickness = 0.008 }")
-            .unwrap()["g"]
-            .clone();
+    let g = toml_value("{ count = 16, height = 0.01, thickness = 0.008 }");
     d = d.with_key("wheel.grousers", g).unwrap();
     let m = Model::compile(&d).unwrap();
     let text = carriage_text(
@@ -579,11 +576,9 @@ fn a_grid_coarser_than_the_grouser_thickness_is_warned_about_and_the_run_stays_f
 fn flexible_rim_segments_shorter_than_the_grid_spacing_are_warned_about() {
     let flexible = |segments: u32| {
         let d = design("single-wheel");
-        let f: toml::Value = toml::from_str::<toml::Table>(&format!(
-            "f = {{ radial_stiffness = 5.26e5, damping = 1.37e3, segments = {segments} }}"
-        ))
-        .unwrap()["f"]
-            .clone();
+        let f = toml_value(&format!(
+            "{{ radial_stiffness = 5.26e5, damping = 1.37e3, segments = {segments} }}"
+        ));
         Model::compile(&d.with_key("wheel.flexible", f).unwrap()).unwrap()
     };
     let warnings = |m: &Model| {

@@ -14,7 +14,7 @@ use regolith::scene::sim::SimOptions;
 use regolith::scene::{Scene, Simulation};
 use regolith::terrain::Dem;
 
-use crate::support::repo_path;
+use crate::support::{repo_path, toml_value};
 
 fn counter(counters: &[(String, f64)], name: &str) -> f64 {
     counters
@@ -145,12 +145,10 @@ fn pcm_is_built_only_for_rocks_and_looks_only_at_bodies_that_reach_one() {
     let hub = (probe.ws.kin.pose_wb[wheel.body] * wheel.pose_bw)
         .translation
         .vector;
-    let rock: toml::Value = toml::from_str::<toml::Table>(&format!(
-        "r = [{{ kind = \"rock\", x = {:.4}, y = {:.4}, radius = 0.04, buried = 0.5 }}]",
+    let rock = toml_value(&format!(
+        "[{{ kind = \"rock\", x = {:.4}, y = {:.4}, radius = 0.04, buried = 0.5 }}]",
         hub.x, hub.y
-    ))
-    .unwrap()["r"]
-        .clone();
+    ));
     let rocky = soil(Some(rock));
     let sim = Simulation::new(&model, &rocky, quiet()).unwrap();
     let objects = sim.objects.len() as f64;

@@ -46,6 +46,12 @@ pub fn write_design(name: &str, urdf: &str, toml: &str) -> PathBuf {
     toml_path
 }
 
+/// A TOML value written inline (`{ count = 16, … }`, `[ … ]`, a number), for `with_key`.
+#[allow(dead_code)]
+pub fn toml_value(text: &str) -> toml::Value {
+    toml::from_str::<toml::Table>(&format!("v = {text}")).unwrap()["v"].clone()
+}
+
 #[allow(dead_code)]
 pub fn repo_path(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)

@@ -7,7 +7,7 @@ use regolith::model::Model;
 use regolith::scene::sim::SimOptions;
 use regolith::scene::{Outcome, Scene, Simulation};
 
-use crate::support::{assert_rel, repo_path};
+use crate::support::{assert_rel, repo_path, toml_value};
 
 fn single_wheel(overrides: &[(&str, f64)]) -> Model {
     let mut d = Design::load(&repo_path("designs/single-wheel/single-wheel.toml")).unwrap();
@@ -317,9 +317,7 @@ fn drawbar_with(
             .unwrap();
     }
     if grousers {
-        let v: toml::Value =
-            toml::from_str::<toml::Table>(&format!("g = {GROUSERS}")).unwrap()["g"].clone();
-        d = d.with_key("wheel.grousers", v).unwrap();
+        d = d.with_key("wheel.grousers", toml_value(GROUSERS)).unwrap();
     }
     let model = Model::compile(&d).unwrap();
     let grid = grid.map_or(String::new(), |h| {
@@ -557,10 +555,7 @@ fn grousers_raise_drawbar_pull_on_dry_sand_within_the_stated_band() {
 /// the covered width jumps by a column.
 fn grouser_grid(factor: f64) -> f64 {
     use regolith::scene::fidelity::{GrouserSpacing, wheel_grid_spacing};
-    let d = Design::load(&repo_path("designs/single-wheel/single-wheel.toml")).unwrap();
-    let v: toml::Value =
-        toml::from_str::<toml::Table>(&format!("g = {GROUSERS}")).unwrap()["g"].clone();
-    let model = Model::compile(&d.with_key("wheel.grousers", v).unwrap()).unwrap();
+    let model = grousered_wheel();
     let w = &model.wheels[0].params;
     let g = w.grousers.expect("the test wheel has grousers");
     let grousers = GrouserSpacing {
@@ -640,11 +635,7 @@ fn gap_counters(
     duration: f64,
     extra: &str,
 ) -> std::collections::HashMap<String, f64> {
-    use regolith::contact::ContactModel;
-    let d = Design::load(&repo_path("designs/single-wheel/single-wheel.toml")).unwrap();
-    let v: toml::Value =
-        toml::from_str::<toml::Table>(&format!("g = {GROUSERS}")).unwrap()["g"].clone();
-    let model = Model::compile(&d.with_key("wheel.grousers", v).unwrap()).unwrap();
+    let model = grousered_wheel();
     let text = format!(
         "gravity = 9.81\nduration = {duration}\nwindow = [{}, {duration}]\n[terrain]\n\
          soil = {soil}\n[rig]\nkind = \"carriage\"\nslip = {s}\nload = 150.0\n\
@@ -653,11 +644,22 @@ fn gap_counters(
         grouser_grid(1.0)
     );
     let scene = Scene::from_text(Path::new("inline-scene.toml"), &text).unwrap();
-    let sim = stepped(&model, &scene, false);
+    completed_scm_counters(stepped(&model, &scene, false))
+}
+
+/// The SCM counters of a finished simulation, which must have completed.
+fn completed_scm_counters(sim: Simulation) -> std::collections::HashMap<String, f64> {
+    use regolith::contact::ContactModel;
     let counters = sim.scm().unwrap().counters().into_iter().collect();
     let out = sim.finish();
     assert!(out.complete(), "the run failed: {:?}", out.failure);
     counters
+}
+
+/// The single-wheel test design with the grousers [`GROUSERS`].
+fn grousered_wheel() -> Model {
+    let d = Design::load(&repo_path("designs/single-wheel/single-wheel.toml")).unwrap();
+    Model::compile(&d.with_key("wheel.grousers", toml_value(GROUSERS)).unwrap()).unwrap()
 }
 
 /// The soil the gaps of an exomars-size grousered wheel (r 0.1425 m, b 0.12 m, 12 grousers
@@ -665,9 +667,7 @@ fn gap_counters(
 /// radial stiffness `k_r` (N/m per m of rim) and 48 segments, under 75 N (m³; the run must
 /// complete).
 fn flexible_gap_taken(k_r: f64) -> f64 {
-    use regolith::contact::ContactModel;
     let d = Design::load(&repo_path("designs/single-wheel/single-wheel.toml")).unwrap();
-    let table = |t: &str| toml::from_str::<toml::Table>(&format!("g = {t}")).unwrap()["g"].clone();
     let d = d
         .with_key("wheel.radius", toml::Value::Float(0.1425))
         .unwrap()
@@ -675,12 +675,12 @@ fn flexible_gap_taken(k_r: f64) -> f64 {
         .unwrap()
         .with_key(
             "wheel.grousers",
-            table("{ count = 12, height = 0.008, thickness = 0.003 }"),
+            toml_value("{ count = 12, height = 0.008, thickness = 0.003 }"),
         )
         .unwrap()
         .with_key(
             "wheel.flexible",
-            table(&format!(
+            toml_value(&format!(
                 "{{ radial_stiffness = {k_r}, damping = 1.37e3, segments = 48 }}"
             )),
         )
@@ -690,22 +690,7 @@ fn flexible_gap_taken(k_r: f64) -> f64 {
                 [rig]\nkind = \"carriage\"\nslip = 0.3\nload = 75.0\nspeed = 0.2\nsettle = 1.0\n\
                 ramp = 0.5\n[fidelity]\ngrid_spacing = 0.003\n";
     let scene = Scene::from_text(Path::new("inline-scene.toml"), text).unwrap();
-    let sim = stepped(&model, &scene, false);
-    let taken = sim
-        .scm()
-        .unwrap()
-        .counters()
-        .into_iter()
-        .find(|(k, _)| k == "scm.gap.taken_m3")
-        .map(|(_, v)| v)
-        .unwrap();
-    let out = sim.finish();
-    assert!(
-        out.complete(),
-        "k_r = {k_r}: the run failed: {:?}",
-        out.failure
-    );
-    taken
+    completed_scm_counters(stepped(&model, &scene, false))["scm.gap.taken_m3"]
 }
 
 /// A flexible rim's full gaps take in the soil inside them, not the soil the deflected rim
