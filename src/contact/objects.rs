@@ -221,22 +221,32 @@ impl FlexRim {
     /// answer is bounded and unique — no step-to-step flip-flop. Returns (δ, bottomed out).
     /// `force` may keep per-node scratch between its calls (hence `FnMut`); it must return
     /// the same value for the same δ.
-    pub fn solve_segment(
+    pub fn solve_segment(&self, prev: f64, dt: f64, force: impl FnMut(f64) -> f64) -> (f64, bool) {
+        self.solve_segment_near(prev, dt, prev, 0.02 * self.max_deflection, force)
+    }
+
+    /// [`Self::solve_segment`] with the first bracket [`near` − `span`, `near` + `span`]
+    /// (within [0, δ_max]) in place of the last deflection's ± 2 % of δ_max: a caller that
+    /// knows the root closely (a continuous rim's later sweeps) saves iterations. The answer
+    /// is the same root to the solver's tolerance; a bracket that misses falls back to the
+    /// whole range.
+    pub fn solve_segment_near(
         &self,
         prev: f64,
         dt: f64,
+        near: f64,
+        span: f64,
         mut force: impl FnMut(f64) -> f64,
     ) -> (f64, bool) {
         let c = if dt > 0.0 { self.c_segment / dt } else { 0.0 };
         let mut f = |d: f64| self.k_segment * d + c * (d - prev) - force(d);
-        // bracket near the last deflection first (it changes little per step), the whole
-        // range [0, δ_max] when that does not bracket the root
+        // bracket near the expected deflection first, the whole range [0, δ_max] when that
+        // does not bracket the root
         let (mut a, mut b) = (0.0, self.max_deflection);
         let (mut fa, mut fb);
-        let span = 0.02 * self.max_deflection;
         let (la, lb) = (
-            (prev - span).max(0.0),
-            (prev + span).min(self.max_deflection),
+            (near - span).max(0.0),
+            (near + span).min(self.max_deflection),
         );
         let (fla, flb) = (f(la), f(lb));
         if fla < 0.0 && flb > 0.0 {
