@@ -131,8 +131,8 @@ pub struct ScmOptions {
     /// node's force loads the two segments either side by the same weights
     /// (`contact::scm::flex_soil_continuous`): a continuous band on radial springs, without
     /// steps at the segment boundaries. Default false (independent segments, DESIGN.md §8).
-    /// SCM only: PCM keeps independent segments. A wheel whose grousers the grid resolves,
-    /// with `gap_fill` on, keeps independent segments (the gap fill follows their lift).
+    /// SCM only: PCM keeps independent segments. With `gap_fill` the gaps' reference
+    /// cylinder lifts with the band's interpolated deflection, as the band does.
     pub continuous_rim: bool,
 }
 

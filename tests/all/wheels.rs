@@ -766,9 +766,9 @@ fn grousered_wheel() -> Model {
 
 /// The soil the gaps of an exomars-size grousered wheel (r 0.1425 m, b 0.12 m, 12 grousers
 /// 8 × 3 mm) take in on mss-d at s = 0.3 on a 3 mm grid that resolves them, with the rim
-/// radial stiffness `k_r` (N/m per m of rim) and 48 segments, under 75 N (m³; the run must
-/// complete).
-fn flexible_gap_taken(k_r: f64) -> f64 {
+/// radial stiffness `k_r` (N/m per m of rim) and 48 segments, segmented or (`continuous`)
+/// as a continuous band, under 75 N (m³; the run must complete).
+fn flexible_gap_taken(k_r: f64, continuous: bool) -> f64 {
     let d = Design::load(&repo_path("designs/single-wheel/single-wheel.toml")).unwrap();
     let d = d
         .with_key("wheel.radius", toml::Value::Float(0.1425))
@@ -791,7 +791,8 @@ fn flexible_gap_taken(k_r: f64) -> f64 {
     let text = "gravity = 9.81\nduration = 3.0\nwindow = [2.5, 3.0]\n[terrain]\nsoil = \"mss-d\"\n\
                 [rig]\nkind = \"carriage\"\nslip = 0.3\nload = 75.0\nspeed = 0.2\nsettle = 1.0\n\
                 ramp = 0.5\n[fidelity]\ngrid_spacing = 0.003\n";
-    let scene = Scene::from_text(Path::new("inline-scene.toml"), text).unwrap();
+    let text = format!("{text}[scm]\ncontinuous_rim = {continuous}\n");
+    let scene = Scene::from_text(Path::new("inline-scene.toml"), &text).unwrap();
     completed_scm_counters(stepped(&model, &scene, false))["scm.gap.taken_m3"]
 }
 
@@ -801,14 +802,38 @@ fn flexible_gap_taken(k_r: f64) -> f64 {
 /// against 2.8e-4 m³, measured), and an exomars rover on a 3 mm grid sank through its soil
 /// in 0.4 s. Measured now: soft rim (exomars' 5.26e5 N/m²) 2.00e-4 m³ against the stiff
 /// one's (× 1000) 1.79e-4 m³; asserted within 2 times.
+///
+/// The same with the rim a continuous band (`scm.continuous_rim`): the gaps' reference must
+/// lift with the band's interpolated deflection at the node's wheel angle, as the band
+/// does. With the facet's own segment's deflection there the band's gaps took 9.13e-4 m³
+/// (4.6 times the segmented rim's), pulled 36.2 N against 43.0 N, and a grousered single wheel
+/// (r 0.25 m, 16 grousers 10 × 8 mm, 150 N, s = 0.5, 3.85 mm grid) sank 41.6 mm against
+/// 22.9 mm in 6 s. Measured now: 1.88e-4 m³ against the segmented rim's 2.00e-4 m³ (44.9 N
+/// against 43.0 N; the single wheel 22.7 mm and 105.2 N against 22.9 mm and 104.6 N);
+/// asserted within 1.5 times.
 #[test]
 fn a_flexible_grousered_rim_takes_into_its_gaps_about_what_a_stiff_one_does() {
-    let (soft, stiff) = rayon::join(|| flexible_gap_taken(5.26e5), || flexible_gap_taken(5.26e8));
-    eprintln!("gap soil taken in: soft rim {soft:.4e} m³, stiff rim {stiff:.4e} m³");
+    use rayon::prelude::*;
+    let runs: Vec<f64> = [(5.26e5, false), (5.26e8, false), (5.26e5, true)]
+        .par_iter()
+        .map(|&(k_r, continuous)| flexible_gap_taken(k_r, continuous))
+        .collect();
+    let [soft, stiff, band] = runs[..] else {
+        unreachable!()
+    };
+    eprintln!(
+        "gap soil taken in: soft rim {soft:.4e} m³, stiff rim {stiff:.4e} m³, soft continuous \
+         rim {band:.4e} m³"
+    );
     assert!(stiff > 0.0, "the stiff rim's gaps took nothing");
     assert!(
         soft <= 2.0 * stiff,
         "soft rim {soft:.4e} m³ against stiff {stiff:.4e} m³ (tolerance 2×)"
+    );
+    assert!(
+        band <= 1.5 * soft && band >= soft / 1.5,
+        "soft continuous rim {band:.4e} m³ against the segmented one's {soft:.4e} m³ \
+         (tolerance 1.5×)"
     );
 }
 

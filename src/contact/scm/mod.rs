@@ -204,10 +204,12 @@ struct ObjScratch {
     /// gap: whether it filled this step.
     gap_last: Vec<f64>,
     gap_new: Vec<bool>,
-    /// A flexible rim's segment over each rim node and the cos of its tilt (its lift is
-    /// δ / cos), this step's and the last step's with the window it was taken over.
-    gap_lift: Vec<(u16, f64)>,
-    gap_lift_next: Vec<(u16, f64)>,
+    /// A flexible rim's lift over each rim node: the two segments whose deflections it
+    /// takes, the second one's weight and the cos of the facet's tilt (the lift is
+    /// ((1 − w) δ₀ + w δ₁) / cos; a segmented rim's own segment twice, weight 0), this step's
+    /// and the last step's with the window it was taken over.
+    gap_lift: Vec<RimLift>,
+    gap_lift_next: Vec<RimLift>,
     gap_lift_win: Window,
     /// The soil each gap carries (m³); the nodes whose soil a gap took this step (written
     /// back at commit); and the gaps that left the soil this step, with the thickness of soil
@@ -614,6 +616,27 @@ fn flex_soil(
     o.flex_delta[seg]
 }
 
+/// Where a flexible rim's lift at a node comes from: (segment 0, segment 1, the weight of
+/// segment 1, the cos of the facet's tilt).
+type RimLift = (u16, u16, f64, f64);
+
+/// The lift of a rim node (m, along the base normal) with deflections `delta`: no segment
+/// (`u16::MAX`, a rigid rim) lifts nothing.
+fn rim_lift(delta: &[f64], (k0, k1, w, cos): RimLift) -> f64 {
+    let d = |k: u16| delta.get(k as usize).copied().unwrap_or(0.0);
+    ((1.0 - w) * d(k0) + w * d(k1)) / cos
+}
+
+/// The two segments of a continuous rim either side of wheel angle `theta` (segment k's
+/// centre at (k + ½) of the pitch 2π / `segments`) and the weight of the second.
+fn rim_between(theta: f64, segments: usize) -> (usize, usize, f64) {
+    let tau = std::f64::consts::TAU;
+    let u = theta.rem_euclid(tau) / (tau / segments as f64) - 0.5;
+    let f = u.floor();
+    let k0 = (f as i64).rem_euclid(segments as i64) as usize;
+    (k0, (k0 + 1) % segments, u - f)
+}
+
 /// The soil law under a flexible rim: the pressure law, γk (the Bekker modulus k_c/b + k_φ)
 /// and the exponent n of this step.
 #[derive(Clone, Copy)]
@@ -690,17 +713,8 @@ fn flex_soil_continuous(
     soil: &RimSoil,
 ) -> (f64, usize, bool) {
     let s = flex.segments;
-    let tau = std::f64::consts::TAU;
-    let pitch = tau / s as f64;
     let pose_ow = pose_wo.inverse();
-    // the segments either side of wheel angle θ (centres at (k + ½) pitch) and the weight of
-    // the second
-    let between = |theta: f64| {
-        let u = theta.rem_euclid(tau) / pitch - 0.5;
-        let f = u.floor();
-        let k0 = (f as i64).rem_euclid(s as i64) as usize;
-        (k0, (k0 + 1) % s, u - f)
-    };
+    let between = |theta: f64| rim_between(theta, s);
     o.flex_cont.clear();
     for &(_, q, cos, v_n) in &o.flex_nodes {
         let qu = q as usize;
@@ -837,8 +851,12 @@ fn flex_soil_continuous(
 /// commit, one footprint length behind the nodes under the gap: the exact volume, counted as
 /// `scm.gap.taken_m3` = `scm.gap.laid_m3` + `scm.gap.carried_m3`; at 90 % slip this is the
 /// grousered wheel's excavation). A gap whose rim has not reached the soil (a shallow sinkage,
-/// firm ground) keeps the grouser geometry, tips and flanks alone. Returns the node count of
-/// full gaps and the volume taken in (m³).
+/// firm ground) keeps the grouser geometry, tips and flanks alone. A flexible rim's cylinder
+/// is lifted as the rim solver lifts it (`flex`: the rim, and whether it is a continuous
+/// band), from the last step's deflections: a segmented rim's by the facet's segment, a
+/// band's interpolated at the node's wheel angle; a lift that differs from the rim's takes
+/// soil the rim does not reach (the band once dug in so). Returns the node count of full gaps
+/// and the volume taken in (m³).
 #[allow(clippy::too_many_arguments)]
 fn fill_gaps(
     o: &mut ObjScratch,
@@ -848,7 +866,7 @@ fn fill_gaps(
     rot_wb: &Rotation3<f64>,
     n_base: &Vector3<f64>,
     omega_w: &Vector3<f64>,
-    flex: Option<&FlexRim>,
+    flex: Option<(&FlexRim, bool)>,
     normals: &[Vector3<f64>],
     h: f64,
     k_e: f64,
@@ -866,7 +884,8 @@ fn fill_gaps(
     o.gap_node.resize(o.win.len(), (0.0, u32::MAX));
     o.gap_last.resize(o.win.len(), 0.0);
     o.gap_lift_next.clear();
-    o.gap_lift_next.resize(o.win.len(), (u16::MAX, 1.0));
+    o.gap_lift_next
+        .resize(o.win.len(), (u16::MAX, u16::MAX, 0.0, 1.0));
     o.gap_new.resize(gaps, false);
     o.gap_taken.clear();
     o.gap_taken.resize(o.win.len(), false);
@@ -899,23 +918,32 @@ fn fill_gaps(
         (-1.0, 0.0)
     };
     for (q, i, j, t) in hit_nodes(&o.win, &o.tri) {
-        // a flexible rim stands higher by its segment's deflection, δ / cos of the facet's
-        // tilt, as `flex_soil` lifts it (grouser facets too)
-        let seg_cos = match flex {
-            Some(f) => {
+        // a flexible rim stands higher by its deflection there, δ / cos of the facet's tilt,
+        // as `flex_soil` lifts it (grouser facets too): a segmented rim's by the facet's
+        // segment, a continuous one's interpolated at the node's wheel angle where the rim
+        // meets it (the tip cylinder in a full gap), as `flex_soil_continuous` takes it
+        let z_rim = o.z[q];
+        let at_angle = |z: f64, cos: f64| -> Option<RimLift> {
+            let (f, true) = flex? else { return None };
+            let x_o = pose_ow * Point3::from(rot_wb * Vector3::new(i as f64 * h, j as f64 * h, z));
+            let (k0, k1, w) = rim_between(x_o.x.atan2(-x_o.z), f.segments);
+            Some((k0 as u16, k1 as u16, w, cos))
+        };
+        let own = match flex {
+            Some((f, _)) => {
                 let (_, down) = o
                     .normals_w
                     .get(o.pass, t, &pose_wo.rotation, normals, n_base);
+                let c = down.max(COS_75);
                 let seg = f.triangle_segment.get(t as usize).copied().unwrap_or(0);
-                (seg, down.max(COS_75))
+                at_angle(z_rim, c).unwrap_or((seg, seg, 0.0, c))
             }
-            None => (u16::MAX, 1.0),
+            None => (u16::MAX, u16::MAX, 0.0, 1.0),
         };
-        o.gap_lift_next[q] = seg_cos;
+        o.gap_lift_next[q] = own;
         if on_grouser.get(t as usize).copied().unwrap_or(true) {
             continue;
         }
-        let z_rim = o.z[q];
         let p_w = Point3::from(rot_wb * Vector3::new(i as f64 * h, j as f64 * h, z_rim));
         let Some((t_in, _, x_o)) = env.crossing(&(pose_ow * p_w), &up_o) else {
             continue;
@@ -924,6 +952,9 @@ fn fill_gaps(
             continue;
         }
         let z_tip = z_rim + t_in;
+        // (a continuous rim meets a full gap's node at the tip cylinder: its lift there)
+        let tip_lift = at_angle(z_tip, own.3).unwrap_or(own);
+        o.gap_lift_next[q] = tip_lift;
         // the cylinder's height here at the last step (on the same vertical)
         let z_last = env
             .crossing(&(last_ow * p_w), &up_last)
@@ -931,18 +962,17 @@ fn fill_gaps(
         // `flex_delta` still holds the last step's δ (this step's is solved after): the
         // last step's lift is exact with the facet that covered the node then, this step's
         // is estimated with it
-        let lift_of =
-            |(seg, cos): (u16, f64)| o.flex_delta.get(seg as usize).copied().unwrap_or(0.0) / cos;
-        let lift = lift_of(seg_cos);
+        let lift_rim = rim_lift(&o.flex_delta, own);
+        let lift = rim_lift(&o.flex_delta, tip_lift);
         let lift_last = if o.gap_lift_win.contains(i, j) {
-            lift_of(o.gap_lift[o.gap_lift_win.index(i, j)])
+            rim_lift(&o.flex_delta, o.gap_lift[o.gap_lift_win.index(i, j)])
         } else {
             lift
         };
         let g = env.gap(&x_o);
         let surface = o.nodes[q].surface();
         let seen = &mut o.gap_seen[g];
-        seen.0 |= surface > z_rim + lift;
+        seen.0 |= surface > z_rim + lift_rim;
         seen.1 |= surface > z_tip + lift - margin;
         seen.2 += 1;
         o.gap_node[q] = (z_tip, g as u32);
@@ -1271,7 +1301,6 @@ impl ScmContact {
                 .envelope
                 .filter(|e| cfg.options.gap_fill && e.resolved_by(h))
                 .zip(obj.wheel.as_ref());
-            let gaps_filled = gaps.is_some();
             if let Some((env, wheel)) = gaps {
                 let (filled, taken) = fill_gaps(
                     o,
@@ -1281,7 +1310,9 @@ impl ScmContact {
                     &rot_wb,
                     &n_base,
                     &kin.angular_velocity(obj.body),
-                    obj.flex.as_ref(),
+                    obj.flex
+                        .as_ref()
+                        .map(|f| (f, cfg.options.continuous_rim && f.segments >= 2)),
                     &obj.normals,
                     h,
                     law.k_e,
@@ -1315,11 +1346,7 @@ impl ScmContact {
                     &law,
                     soil.bekker_k(b_prev).max(0.0),
                     n_exp,
-                    // the gap fill's reference cylinder follows the segments' lift: with it,
-                    // a continuous rim sank 58 mm where the segmented one sinks 24 (a
-                    // grousered single wheel on mss-d at s = 0.5), so there the rim stays
-                    // segmented
-                    cfg.options.continuous_rim && !gaps_filled,
+                    cfg.options.continuous_rim,
                     counters,
                 );
             }
