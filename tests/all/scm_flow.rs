@@ -296,53 +296,77 @@ fn a_base_slope_steeper_than_repose_does_not_avalanche() {
     assert_eq!(far.z_ref, far.z0, "soil far from the deposit moved");
 }
 
+/// The soil volume above z0 ahead of the wheel's footprint at the end of a run (m³).
+fn hump_ahead(sim: &Simulation, model: &Model) -> f64 {
+    let scm = sim.scm().unwrap();
+    let wheel = &model.wheels[0];
+    let hub = (sim.ws.kin.pose_wb[wheel.body] * wheel.pose_bw)
+        .translation
+        .vector;
+    let h = scm.grid.spacing();
+    let front = hub.x + 0.5 * scm.object_state(0).extent[0];
+    let mut ahead = 0.0;
+    for t in scm.grid.tiles() {
+        for (q, n) in t.nodes.iter().enumerate() {
+            let x = (t.origin.0 + (q % 32) as i64) as f64 * h;
+            if x > front {
+                ahead += (n.z_ref - n.z0) * h * h;
+            }
+        }
+    }
+    ahead
+}
+
+/// Bulldozing (issue 5): a towed wheel and a driven one (s = 0.2) push a hump ahead of their
+/// footprint, and the soil above z0 is the deposited volume less the loose soil pressed out
+/// again. The towed wheel's rolling resistance with the flow on stays within a few per cent
+/// of its resistance without, and the sign of the change is not robust, so "flow on exceeds
+/// flow off" is not asserted. Measured: here (62 N in all) 4.863 → 4.848 N (−0.3 %); over an
+/// 18 s window under 200 N in all 23.562 → 23.561 N (−0.006 %, 0.2 standard errors), under a
+/// 200 N dead load (211 N in all) 24.953 → 24.991 N (+0.15 %, 4 standard errors).
 #[test]
 fn a_towed_wheel_bulldozes_a_hump_that_raises_its_rolling_resistance() {
     let model = single_wheel();
     let mut resistance = [0.0; 2];
-    let mut hump_ahead = 0.0;
-    let mut deposited = 0.0;
-    let mut total_above = 0.0;
-    for (k, flow) in [false, true].into_iter().enumerate() {
+    for (k, (rig, flow)) in [
+        ("towed = true", false),
+        ("towed = true", true),
+        ("slip = 0.2", true),
+    ]
+    .into_iter()
+    .enumerate()
+    {
         let sc = scene(&wheel_text(
             &model,
-            "towed = true",
+            rig,
             &format!("soil_flow = {flow}\nerosion = {flow}"),
         ));
         let mut sim = Simulation::new(&model, &sc, SimOptions::default()).unwrap();
         run_to_end(&mut sim);
         if flow {
+            let ahead = hump_ahead(&sim, &model);
             let scm = sim.scm().unwrap();
-            let wheel = &model.wheels[0];
-            let hub = (sim.ws.kin.pose_wb[wheel.body] * wheel.pose_bw)
-                .translation
-                .vector;
-            let h = scm.grid.spacing();
-            let front = hub.x + 0.5 * scm.object_state(0).extent[0];
-            for t in scm.grid.tiles() {
-                for (q, n) in t.nodes.iter().enumerate() {
-                    let x = (t.origin.0 + (q % 32) as i64) as f64 * h;
-                    if x > front {
-                        hump_ahead += (n.z_ref - n.z0) * h * h;
-                    }
-                }
-            }
-            deposited = scm.flow.deposited;
-            total_above = volume_above_z0(&scm.grid);
+            let (deposited, pressed) = (scm.flow.deposited, scm.flow.pressed);
+            let above = volume_above_z0(&scm.grid);
+            eprintln!(
+                "{rig}: hump ahead {ahead:.3e} m³; soil above z0 {above:.4e} m³, deposited \
+                 {deposited:.4e} m³, pressed {pressed:.4e} m³"
+            );
+            assert!(ahead > 0.0, "{rig}: no hump ahead of the wheel");
+            assert_rel(
+                &format!("{rig}: soil above z0 = deposited − pressed (m³)"),
+                above,
+                deposited - pressed,
+                1e-9,
+            );
         }
-        let out = sim.finish();
-        resistance[k] = -mean(&out, "drawbar_pull_n");
+        if k < 2 {
+            resistance[k] = -mean(&sim.finish(), "drawbar_pull_n");
+        }
     }
     eprintln!(
-        "motion resistance flow off {:.3} N, on {:.3} N; hump ahead {hump_ahead:.3e} m³, deposited {deposited:.3e} m³",
+        "motion resistance flow off {:.3} N, on {:.3} N",
         resistance[0], resistance[1]
-    );
-    assert!(hump_ahead > 0.0, "no hump ahead of the wheel");
-    assert_rel(
-        "hump (all soil above z0) = deposited volume (m³)",
-        total_above,
-        deposited,
-        1e-9,
     );
     // The SCM is a Winkler model: the soil it pushes ahead is overrun and compacted again,
     // which raises the track rather than pushing back, so the resistance with flow stays

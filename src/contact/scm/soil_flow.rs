@@ -121,20 +121,18 @@ impl Border {
 }
 
 /// Spread `volume` over the border nodes ahead of direction `dir` (unit, base plane) from
-/// node `from`, adding heights to the border's deposits. The weight cos θ / d is
+/// the node at window-local (`fi`, `fj`) (node units), adding heights to the border's deposits. The weight cos θ / d is
 /// (Δr · dir)⁺ / |Δr|²: no square roots. Returns the volume placed (0 when no border node
 /// lies ahead). `avx2`: the CPU supports AVX2 (the AVX2 kernel is used).
 #[inline(always)]
 fn spread(
-    win: &Window,
     h: f64,
     border: &mut Border,
-    from: usize,
+    (fi, fj): (f64, f64),
     dir: [f64; 2],
     volume: f64,
     avx2: bool,
 ) -> f64 {
-    let (fi, fj) = ((from % win.ni) as f64, (from / win.ni) as f64);
     let n = border.node.len();
     let Border { x, y, w, dep, .. } = border;
     let (x, y, w, dep) = (&x[..n], &y[..n], &mut w[..n], &mut dep[..n]);
@@ -399,10 +397,11 @@ fn displace_with(
     border.exc.clear();
     border.exc.resize(border.node.len(), 0.0);
     let (mut displaced, mut compacted, mut deposited) = (0.0, 0.0, 0.0);
-    for k in (cj0..cj1).flat_map(|lj| (ci0..ci1).map(move |li| lj * ni + li)) {
+    for (k, li, lj) in (cj0..cj1).flat_map(|lj| (ci0..ci1).map(move |li| (lj * ni + li, li, lj))) {
         if !contact[k] {
             continue;
         }
+        let at = (li as f64, lj as f64);
         // the plastic increment, and loose soil pressed out of the node's top layer (the
         // contact stage lowered z_ref by it; excavation comes below)
         let pressed = nodes[k].z_ref - next[k].z_ref;
@@ -419,7 +418,7 @@ fn displace_with(
             } else {
                 let dvh = dv * vh2 / v2;
                 let vhn = vh2.sqrt();
-                let placed = spread(win, h, border, k, [v[0] / vhn, v[1] / vhn], dvh, avx2);
+                let placed = spread(h, border, at, [v[0] / vhn, v[1] / vhn], dvh, avx2);
                 deposited += placed;
                 compacted += dv - placed;
                 if placed == 0.0 {
@@ -440,7 +439,7 @@ fn displace_with(
                 let vol = layer * h * h;
                 // into the excavation buffer (spread adds to `dep`; swapped in and out, no copy)
                 std::mem::swap(&mut border.dep, &mut border.exc);
-                let placed = spread(win, h, border, k, [v[0] / vhn, v[1] / vhn], vol, avx2);
+                let placed = spread(h, border, at, [v[0] / vhn, v[1] / vhn], vol, avx2);
                 std::mem::swap(&mut border.dep, &mut border.exc);
                 if placed > 0.0 {
                     next[k].z_ref -= layer;
