@@ -697,9 +697,10 @@ fn rim_node_stress(soil: &RimSoil, zi: f64, node: [f64; 4], v_n: f64, power: &mu
 /// neighbours' deflections as they stand, until no deflection changes by more than
 /// [`CONTINUOUS_RIM_TOLERANCE`] (at most [`CONTINUOUS_RIM_SWEEPS`] sweeps). The sweeps start
 /// from the linear extrapolation of the last two steps' deflections and bracket each segment
-/// within twice its last change (plus [`CONTINUOUS_RIM_SPAN`]): 3.0 sweeps and 2.4× faster
-/// than from the last deflection with the segmented rim's ± 2 % bracket (4.7 sweeps), the
-/// same pull to 1e-3 N on the single-wheel test case. Returns the
+/// within twice its last change (plus [`CONTINUOUS_RIM_SPAN`]): on the single-wheel test case
+/// 3.0 sweeps per solve and 0.15 ms of contact per step, against 4.7 sweeps and 0.41 ms from
+/// the last deflection with the segmented rim's ± 2 % bracket, with the same pull to 1e-3 N.
+/// Returns the
 /// deflection under the rim's lowest point, the sweeps taken, and whether the last sweep
 /// changed no deflection by more than the tolerance.
 #[allow(clippy::too_many_arguments)]

@@ -121,9 +121,10 @@ impl Border {
 }
 
 /// Spread `volume` over the border nodes ahead of direction `dir` (unit, base plane) from
-/// the node at window-local (`fi`, `fj`) (node units), adding heights to the border's deposits. The weight cos θ / d is
-/// (Δr · dir)⁺ / |Δr|²: no square roots. Returns the volume placed (0 when no border node
-/// lies ahead). `avx2`: the CPU supports AVX2 (the AVX2 kernel is used).
+/// the node at window-local (`fi`, `fj`) (node units), adding heights to the border's
+/// deposits. The weight cos θ / d is (Δr · dir)⁺ / |Δr|²: no square roots. Returns the volume
+/// placed (0 when no border node lies ahead). `avx2`: the CPU supports AVX2 (the AVX2 kernel
+/// is used).
 #[inline(always)]
 fn spread(
     h: f64,
