@@ -482,8 +482,10 @@ impl ScmContact {
 
 /// The flexible-rim solve of one object on soil: every segment's deflection balances its
 /// spring–damper against the pressure on its own nodes (the elastic–plastic law, uniform γ,
-/// the last step's b_eff), then the hit heights of its nodes move up by δ / cos. Returns the
-/// deflection of the segment at the rim's lowest point.
+/// the last step's b_eff), then the hit heights of its nodes move up by δ / cos. With
+/// `continuous` (a band of at least two segments, decided by the caller for this solve and
+/// the gap fill alike) [`flex_soil_continuous`] solves it instead. Returns the deflection of
+/// the segment at the rim's lowest point.
 #[allow(clippy::too_many_arguments)]
 fn flex_soil(
     flex: &FlexRim,
@@ -525,7 +527,7 @@ fn flex_soil(
     }
     o.flex_touched.clear();
     o.flex_touched.resize(s, false);
-    if continuous && s >= 2 {
+    if continuous {
         let (bottom, sweeps, converged) =
             flex_soil_continuous(flex, o, pose_wo, rot_wb, n_base, (h, dt), &soil);
         counters.rim_solves += 1;
@@ -637,6 +639,19 @@ fn rim_between(theta: f64, segments: usize) -> (usize, usize, f64) {
     (k0, (k0 + 1) % segments, u - f)
 }
 
+/// [`rim_between`] at the wheel angle of the point over grid node (i, j) at height `z`
+/// (base frame; `pose_ow` the wheel frame from the world): where the band meets that node.
+fn node_between(
+    pose_ow: &Isometry3<f64>,
+    rot_wb: &Rotation3<f64>,
+    (i, j, h): (i64, i64, f64),
+    z: f64,
+    segments: usize,
+) -> (usize, usize, f64) {
+    let x_o = pose_ow * Point3::from(rot_wb * Vector3::new(i as f64 * h, j as f64 * h, z));
+    rim_between(x_o.x.atan2(-x_o.z), segments)
+}
+
 /// The soil law under a flexible rim: the pressure law, γk (the Bekker modulus k_c/b + k_φ)
 /// and the exponent n of this step.
 #[derive(Clone, Copy)]
@@ -715,14 +730,11 @@ fn flex_soil_continuous(
 ) -> (f64, usize, bool) {
     let s = flex.segments;
     let pose_ow = pose_wo.inverse();
-    let between = |theta: f64| rim_between(theta, s);
     o.flex_cont.clear();
     for &(_, q, cos, v_n) in &o.flex_nodes {
         let qu = q as usize;
         let (i, j) = o.win.node(qu);
-        let x_w = Point3::from(rot_wb * Vector3::new(i as f64 * h, j as f64 * h, o.z[qu]));
-        let x_o = pose_ow * x_w;
-        let (k0, k1, w) = between(x_o.x.atan2(-x_o.z));
+        let (k0, k1, w) = node_between(&pose_ow, rot_wb, (i, j, h), o.z[qu], s);
         let node = &o.nodes[qu];
         o.flex_cont.push((q, k0 as u16, k1 as u16, {
             // [w, cos, v_n, z_ref − z, the node's law, no exact power yet]
@@ -821,14 +833,13 @@ fn flex_soil_continuous(
             delta[k] = flex.relaxed(delta[k], dt);
         }
     }
-    for e in &o.flex_cont {
-        let w = e.3[0];
-        let d = (1.0 - w) * delta[e.1 as usize] + w * delta[e.2 as usize];
-        o.z[e.0 as usize] += d / e.3[1];
+    for &(q, k0, k1, e) in &o.flex_cont {
+        o.z[q as usize] += rim_lift(delta, (k0, k1, e[0], e[1]));
     }
     let down_o = pose_wo.rotation.inverse() * (-n_base);
-    let (k0, k1, w) = between(down_o.x.atan2(-down_o.z));
-    ((1.0 - w) * delta[k0] + w * delta[k1], sweeps, converged)
+    let (k0, k1, w) = rim_between(down_o.x.atan2(-down_o.z), s);
+    let bottom = rim_lift(delta, (k0 as u16, k1 as u16, w, 1.0));
+    (bottom, sweeps, converged)
 }
 
 /// Soil carried between grousers (`scm.gap_fill`, a grousered wheel on a grid that resolves
@@ -926,8 +937,7 @@ fn fill_gaps(
         let z_rim = o.z[q];
         let at_angle = |z: f64, cos: f64| -> Option<RimLift> {
             let (f, true) = flex? else { return None };
-            let x_o = pose_ow * Point3::from(rot_wb * Vector3::new(i as f64 * h, j as f64 * h, z));
-            let (k0, k1, w) = rim_between(x_o.x.atan2(-x_o.z), f.segments);
+            let (k0, k1, w) = node_between(&pose_ow, rot_wb, (i, j, h), z, f.segments);
             Some((k0 as u16, k1 as u16, w, cos))
         };
         let own = match flex {
@@ -1297,6 +1307,10 @@ impl ScmContact {
             } else {
                 soil.n
             };
+            // a flexible rim as a continuous band (`scm.continuous_rim`; it needs two
+            // segments to interpolate between): the rim solve and the gap fill's lift both
+            let band =
+                cfg.options.continuous_rim && obj.flex.as_ref().is_some_and(|f| f.segments >= 2);
             // soil carried between grousers: a full gap presses at the tip cylinder
             let gaps = obj
                 .envelope
@@ -1311,9 +1325,7 @@ impl ScmContact {
                     &rot_wb,
                     &n_base,
                     &kin.angular_velocity(obj.body),
-                    obj.flex
-                        .as_ref()
-                        .map(|f| (f, cfg.options.continuous_rim && f.segments >= 2)),
+                    obj.flex.as_ref().map(|f| (f, band)),
                     &obj.normals,
                     h,
                     law.k_e,
@@ -1347,7 +1359,7 @@ impl ScmContact {
                     &law,
                     soil.bekker_k(b_prev).max(0.0),
                     n_exp,
-                    cfg.options.continuous_rim,
+                    band,
                     counters,
                 );
             }
