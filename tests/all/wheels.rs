@@ -638,6 +638,84 @@ fn grousered_drawbar_pull_under_one_grid_refinement_and_over_two_window_lengths(
     }
 }
 
+/// (drawbar pull, sinkage) of each of `passes` passes of the grousered test wheel driven at
+/// s = 0.3 under 150 N on mss-d over the same track, the terrain kept between them, on a grid
+/// of spacing `h`.
+fn grousered_passes(h: f64, passes: usize) -> Vec<(f64, f64)> {
+    let model = grousered_wheel();
+    let text = format!(
+        "gravity = 9.81\n[terrain]\nsoil = \"mss-d\"\n[rig]\nkind = \"carriage\"\nslip = 0.3\n\
+         load = 150.0\nspeed = 0.2\nsettle = 1.0\nramp = 0.5\n[fidelity]\ngrid_spacing = {h}\n"
+    );
+    let scene = Scene::from_text(Path::new("inline-scene.toml"), &text).unwrap();
+    let mut sim = Simulation::new(&model, &scene, SimOptions::default()).unwrap();
+    let n = (sim.timing.duration / sim.dt).round() as usize;
+    let mut out = Vec::new();
+    for _ in 0..passes {
+        for _ in 0..n {
+            sim.step().unwrap();
+        }
+        let o = sim.snapshot();
+        assert!(o.complete(), "the run failed: {:?}", o.failure);
+        out.push((o.stats["drawbar_pull_n"].mean, o.metrics["sinkage_m.wheel"]));
+        sim.restart_keeping_terrain();
+    }
+    out
+}
+
+/// A grousered wheel in its own rut, on grids that resolve its grousers: the passes of a
+/// rover's middle and rear wheels, where the gap fill takes soil a wheel has already loosened
+/// and laid behind. Each pass changes by less than [`GRID_TOLERANCE`] when the grid is refined
+/// once. Measured (s = 0.3, mss-d): pass 1 72.04 N / 16.77 mm at 7.14 mm and 73.28 N /
+/// 16.52 mm at 3.85 mm; pass 2 87.92 N / 19.00 mm and 87.70 N / 18.73 mm. The grousers dig
+/// the rut deeper at each pass and pull more in it (the first pass compacted the soil they
+/// bear on). Measured over 6 s passes (window 3–6 s), on a grid too coarse for the grousers
+/// the wheel is the cylinder through their tips and behaves otherwise (1.33 cm: 84.39 N /
+/// 13.17 mm, then 68.42 N / 14.86 mm, against 71.78 and 87.31 N at 7.14 mm): it
+/// loses pull in its rut, as a smooth wheel does (82.20 → 63.55 N on a 1 cm grid), since it
+/// bears on the rut floor over a shorter patch and mobilises less Janosi shear there. The
+/// exomars-size wheel (r 0.1425 m, 12 grousers 8 × 3 mm, flexible, 376 N) over three passes:
+/// 169.6, 201.7, 204.0 N on a 3 mm grid, 168.2, 197.6, 206.5 N on a 2 mm grid, and 163.0,
+/// 129.4, 115.7 N on the coarse preset's 1.33 cm.
+#[test]
+fn a_grousered_wheel_in_its_own_rut_converges_under_one_grid_refinement() {
+    use rayon::prelude::*;
+    let grids = [grouser_grid(1.0), grouser_grid(0.5)];
+    let runs: Vec<Vec<(f64, f64)>> = grids.par_iter().map(|&h| grousered_passes(h, 2)).collect();
+    for (pass, (coarse, fine)) in runs[0].iter().zip(&runs[1]).enumerate() {
+        eprintln!(
+            "pass {}: DP {:.3} N, sinkage {:.2} mm at h = {:.4} m; {:.3} N, {:.2} mm at h = {:.4} m",
+            pass + 1,
+            coarse.0,
+            coarse.1 * 1e3,
+            grids[0],
+            fine.0,
+            fine.1 * 1e3,
+            grids[1]
+        );
+        assert_rel(
+            &format!("pass {}: drawbar pull, grid refined once (N)", pass + 1),
+            coarse.0,
+            fine.0,
+            GRID_TOLERANCE,
+        );
+        assert_rel(
+            &format!("pass {}: sinkage, grid refined once (m)", pass + 1),
+            coarse.1,
+            fine.1,
+            GRID_TOLERANCE,
+        );
+    }
+    // the second pass digs deeper into the rut the first left
+    let (first, second) = (runs[1][0], runs[1][1]);
+    assert!(
+        second.1 > first.1,
+        "the second pass sank {:.2} mm, no deeper than the first's {:.2} mm",
+        second.1 * 1e3,
+        first.1 * 1e3
+    );
+}
+
 /// Issue 7, the flexible rim as a continuous band (`scm.continuous_rim`): each node's
 /// deflection interpolated between the two segment centres beside it, its force shared by
 /// the same weights, the coupled equilibria solved by Gauss–Seidel. The smooth test wheel

@@ -27,7 +27,7 @@
 //! [`EROSION_SWEEPS`] sweeps; the residual is reported. A base slope steeper than ψ does not
 //! avalanche: pristine soil holds no material above z0.
 //!
-//! **Loose deposits** (`scm.loose_deposits`, off by default): a deposit or eroded soil is
+//! **Loose deposits** (`scm.loose_deposits`, on by default): a deposit or eroded soil is
 //! kept as a node's loose top layer (`Node::loose`), pressed under its own Bekker law and out
 //! of z_ref (`PressureLaw::stress_loose`; the pressed volume is displaced again, counted as
 //! `pressed`), and only loose soil erodes; deposits and erosion keep out of the room under
