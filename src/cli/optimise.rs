@@ -46,6 +46,13 @@ pub fn run(args: &Args) -> Result<(), Error> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("optimise-{}", objective.name)));
+    // said before the search (it may take minutes), and again in the notes of the result
+    let unseen = optimise::unseen_variables(&objective);
+    if !args.json {
+        for m in &unseen {
+            eprintln!("warning: {m}");
+        }
+    }
     interrupt::install();
     let options = RunOptions {
         seed: args.seed,
@@ -62,7 +69,7 @@ pub fn run(args: &Args) -> Result<(), Error> {
         let text = super::json_text(&result.to_json())?;
         println!("{text}");
     } else {
-        print_summary(&result);
+        print_summary(&result, &unseen);
     }
     if result.interrupted {
         eprintln!(
@@ -76,7 +83,8 @@ pub fn run(args: &Args) -> Result<(), Error> {
     Ok(())
 }
 
-fn print_summary(r: &optimise::RunResult) {
+/// The summary of a run; `warned`: notes already printed as warnings before it.
+fn print_summary(r: &optimise::RunResult, warned: &[String]) {
     let obj = &r.objective;
     println!(
         "{}: {} (seed {}) — {} evaluations in {} generations on {} thread(s), {} failed; \
@@ -133,7 +141,7 @@ fn print_summary(r: &optimise::RunResult) {
     if let Some(rr) = &r.reranking {
         println!("{}", rr.summary());
     }
-    for n in &r.notes {
+    for n in r.notes.iter().filter(|n| !warned.contains(n)) {
         eprintln!("note: {n}");
     }
     let failures: Vec<_> = r

@@ -16,7 +16,7 @@ use super::checkpoint::{self, Identity};
 use super::cmaes::{CmaEs, PointState};
 use super::evaluate::{Baseline, Evaluation, Evaluator, Point, lookup};
 use super::harness::{Harness, Record};
-use super::objective::{Objective, ProblemKind, SolverKind, split_set};
+use super::objective::{Objective, ProblemKind, SolverKind};
 use super::progress::{RunObserver, bar};
 use super::rerank::Reranking;
 use super::sampling::{GridSearch, RandomSearch};
@@ -287,6 +287,16 @@ pub fn population(obj: &Objective) -> usize {
 }
 
 /// The value a design, scene or concept choice has before the search.
+/// The baseline design's value of every variable: its current value, or the middle of the
+/// range where the design has none.
+pub(crate) fn baseline_values(obj: &Objective) -> Vec<f64> {
+    obj.space
+        .variables
+        .iter()
+        .map(|v| current_value(obj, v).unwrap_or(0.5 * (v.min + v.max)))
+        .collect()
+}
+
 fn current_value(obj: &Objective, v: &SpaceVariable) -> Option<f64> {
     let ProblemKind::Simulation { concepts, scenes } = &obj.problem else {
         return None;
@@ -344,7 +354,8 @@ pub fn run(objective: &Objective, options: &RunOptions) -> Result<RunResult, Err
     let threads = options.threads.max(1);
     let kind = obj.solver.kind;
     let mut pop = population(&obj);
-    let mut notes = Vec::new();
+    // grouser variables the scenes' grids cannot see (they would be chosen for their mass)
+    let mut notes = super::unseen::unseen_variables(&obj);
     if budget == 0 {
         return Err(Error::Invalid(
             "the budget must be at least 1 evaluation".into(),
@@ -586,12 +597,7 @@ pub fn run(objective: &Objective, options: &RunOptions) -> Result<RunResult, Err
     let mut finalists = Vec::new();
     let mut reranking = None;
     let mut best: Option<Scored> = None;
-    let final_set: Vec<(String, toml::Value)> = obj
-        .finalists
-        .set
-        .iter()
-        .filter_map(|s| split_set(s).ok())
-        .collect();
+    let final_set = obj.finalist_overrides();
     let mut final_evaluator = evaluator.clone();
     final_evaluator.extra_set = final_set.clone();
     // the baseline again at the finalists' settings: the best is compared (and relative

@@ -282,6 +282,18 @@ impl Evaluator {
         })
     }
 
+    /// The model and the scenes a point is simulated with (as [`Evaluator::evaluate_batch`]
+    /// runs them), or why it cannot be built.
+    pub fn model_and_scenes(&self, p: &Point) -> Result<(Model, Vec<Scene>), String> {
+        match &self.objective.problem {
+            ProblemKind::Analytic(_) => Err("an analytic problem simulates nothing".into()),
+            ProblemKind::Simulation { concepts, scenes } => self
+                .prepare(p, concepts, scenes)
+                .map(|p| (p.model, p.scenes))
+                .map_err(|(_, m)| m),
+        }
+    }
+
     /// The design at a point (with the stand-in bed, if any): what the search found, ready to
     /// save.
     pub fn designs_at(&self, p: &Point, c: &Concept) -> Result<(Design, Option<Design>), String> {

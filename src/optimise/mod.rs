@@ -20,8 +20,10 @@ pub mod sampling;
 pub mod seeds;
 pub mod space;
 pub mod swarm;
+pub mod unseen;
 
 pub use driver::{RunOptions, RunResult, run};
 pub use evaluate::{Evaluation, Evaluator, Point};
 pub use objective::{Objective, SolverKind};
 pub use space::{Space, SpaceVariable};
+pub use unseen::unseen_variables;

@@ -1113,6 +1113,15 @@ impl Objective {
         })
     }
 
+    /// The finalists' scene overrides (`[finalists] set`), parsed (validated at load).
+    pub fn finalist_overrides(&self) -> Vec<(String, toml::Value)> {
+        self.finalists
+            .set
+            .iter()
+            .filter_map(|s| split_set(s).ok())
+            .collect()
+    }
+
     /// The scenes (empty for an analytic problem).
     pub fn scenes(&self) -> &[SceneEntry] {
         match &self.problem {

@@ -128,7 +128,9 @@ pub fn resolve(model: &Model, scene: &Scene) -> Resolution {
             warnings.push(format!(
                 "grid spacing {h:.4} m is coarser than the grouser thickness {:.4} m of {}: \
                  the wheel is modelled as the cylinder through its grouser tips, shearing soil \
-                 on soil; use --set fidelity.grid_spacing={:.4} to resolve the grousers",
+                 on soil, which loses pull in the rut of a wheel ahead where resolved grousers \
+                 gain it (README, known limitations); use --set fidelity.grid_spacing={:.4} to \
+                 resolve the grousers",
                 g.thickness, w.name, g.thickness
             ));
             break;

@@ -553,7 +553,9 @@ fn a_grid_coarser_than_the_grouser_thickness_is_warned_about_and_the_run_stays_f
     let run = wheel_run(&m, &text, "coarse grid");
     let expected = "grid spacing 0.0200 m is coarser than the grouser thickness 0.0080 m of wheel: \
                     the wheel is modelled as the cylinder through its grouser tips, shearing soil \
-                    on soil; use --set fidelity.grid_spacing=0.0080 to resolve the grousers";
+                    on soil, which loses pull in the rut of a wheel ahead where resolved grousers \
+                    gain it (README, known limitations); use --set fidelity.grid_spacing=0.0080 \
+                    to resolve the grousers";
     eprintln!("warnings: {:?}", run.out.warnings);
     assert!(
         run.out.warnings.iter().any(|w| w == expected),

@@ -736,3 +736,64 @@ fn an_analytic_screen_re_ranked_on_the_scm_reports_how_the_order_changed() {
     );
     assert!(json["reranking"]["kendall_tau"].is_number());
 }
+
+#[test]
+fn a_grouser_variable_the_grid_cannot_see_is_named_before_the_search() {
+    // 12 grousers 10 mm thick on the single-wheel bed: a 2 cm grid takes the wheel as the
+    // cylinder through their tips (the count changes only its mass), a 1 cm grid resolves them
+    let text = |h: f64, finalists: &str| {
+        format!(
+            "{}{}\n[[variable]]\nname = \"grousers\"\nkey = \"wheel.grousers.count\"\nmin = 4\n\
+             max = 20\ninteger = true\n[[variable]]\nname = \"radius\"\nkey = \"wheel.radius\"\n\
+             min = 0.12\nmax = 0.2\n[[term]]\nmetric = \"drawbar_pull_coefficient\"\n\
+             goal = \"maximise\"\n[finalists]\ncount = 1\n{finalists}\n",
+            single_wheel(),
+            wheel_scene(1.6, 0.6, h, 0.1)
+        )
+    };
+    let (coarse, _) = objective("unseen-coarse", &text(0.02, ""));
+    let notes = regolith::optimise::unseen_variables(&coarse);
+    eprintln!("2 cm grid: {notes:#?}");
+    assert_eq!(
+        notes.len(),
+        1,
+        "one note for the one grouser variable: {notes:?}"
+    );
+    for part in [
+        "variable grousers (wheel.grousers.count) is unseen at the search's settings",
+        "on scene lunar the grid spacing 0.0200 m is coarser than the baseline's 0.0100 m grousers",
+        "fidelity.grid_spacing=0.0100",
+    ] {
+        assert!(notes[0].contains(part), "{part:?} is not in {:?}", notes[0]);
+    }
+    // resolved at the search, not at the finalists' coarser settings
+    let (mixed, _) = objective(
+        "unseen-finalists",
+        &text(0.01, "set = [\"fidelity.grid_spacing=0.02\"]"),
+    );
+    let notes = regolith::optimise::unseen_variables(&mixed);
+    eprintln!("1 cm search, 2 cm finalists: {notes:#?}");
+    assert_eq!(notes.len(), 1, "{notes:?}");
+    assert!(
+        notes[0].contains("at the finalists' settings"),
+        "{}",
+        notes[0]
+    );
+    // resolved everywhere: nothing to say; the radius alone is never named
+    let (fine, _) = objective("unseen-fine", &text(0.01, ""));
+    assert_eq!(
+        regolith::optimise::unseen_variables(&fine),
+        Vec::<String>::new()
+    );
+    // and the run carries the note in its result
+    let (obj, dir) = objective(
+        "unseen-run",
+        &text(0.02, "").replace("[finalists]", "[solver]\nkind = \"random\"\nbudget = 2\npopulation = 2\n[sensitivity]\nenabled = false\n[finalists]"),
+    );
+    let r = run(&obj, &options(&dir, "out", 2)).unwrap();
+    assert!(
+        r.notes.iter().any(|n| n.contains("is unseen")),
+        "the run's notes {:?} do not name the unseen variable",
+        r.notes
+    );
+}
