@@ -286,7 +286,6 @@ pub fn population(obj: &Objective) -> usize {
     })
 }
 
-/// The value a design, scene or concept choice has before the search.
 /// The baseline design's value of every variable: its current value, or the middle of the
 /// range where the design has none.
 pub(crate) fn baseline_values(obj: &Objective) -> Vec<f64> {
@@ -297,6 +296,7 @@ pub(crate) fn baseline_values(obj: &Objective) -> Vec<f64> {
         .collect()
 }
 
+/// The value a design, scene or concept choice has before the search.
 fn current_value(obj: &Objective, v: &SpaceVariable) -> Option<f64> {
     let ProblemKind::Simulation { concepts, scenes } = &obj.problem else {
         return None;
