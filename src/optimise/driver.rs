@@ -287,13 +287,21 @@ pub fn population(obj: &Objective) -> usize {
 }
 
 /// The baseline design's value of every variable: its current value, or the middle of the
-/// range where the design has none.
-pub(crate) fn baseline_values(obj: &Objective) -> Vec<f64> {
-    obj.space
+/// range where the design has none (those variables' names are the second list).
+pub(crate) fn baseline_values(obj: &Objective) -> (Vec<f64>, Vec<String>) {
+    let mut midpoints = Vec::new();
+    let values = obj
+        .space
         .variables
         .iter()
-        .map(|v| current_value(obj, v).unwrap_or(0.5 * (v.min + v.max)))
-        .collect()
+        .map(|v| {
+            current_value(obj, v).unwrap_or_else(|| {
+                midpoints.push(v.name.clone());
+                0.5 * (v.min + v.max)
+            })
+        })
+        .collect();
+    (values, midpoints)
 }
 
 /// The value a design, scene or concept choice has before the search.
@@ -435,17 +443,8 @@ pub fn run(objective: &Objective, options: &RunOptions) -> Result<RunResult, Err
     let baseline = match &obj.problem {
         ProblemKind::Analytic(_) => None,
         ProblemKind::Simulation { .. } => {
-            let values: Vec<f64> = obj
-                .space
-                .variables
-                .iter()
-                .map(|v| {
-                    current_value(&obj, v).unwrap_or_else(|| {
-                        baseline_midpoints.push(v.name.clone());
-                        0.5 * (v.min + v.max)
-                    })
-                })
-                .collect();
+            let (values, midpoints) = baseline_values(&obj);
+            baseline_midpoints = midpoints;
             let point = Point {
                 u: obj.space.encode(&values),
                 values,

@@ -36,7 +36,7 @@ pub fn unseen_variables(obj: &Objective) -> Vec<String> {
     if grouser_vars.is_empty() {
         return Vec::new();
     }
-    let values = baseline_values(obj);
+    let (values, _) = baseline_values(obj);
     let mut fidelities = vec![("the search's settings", Vec::new())];
     let final_set = obj.finalist_overrides();
     if !final_set.is_empty() {
@@ -64,17 +64,18 @@ pub fn unseen_variables(obj: &Objective) -> Vec<String> {
             let Ok((model, scenes)) = evaluator.model_and_scenes(&point) else {
                 continue;
             };
+            // the thinnest grousers of the model (none: nothing to resolve)
+            let thin = model
+                .wheels
+                .iter()
+                .filter_map(|w| w.params.grousers)
+                .map(|g| g.thickness)
+                .fold(f64::INFINITY, f64::min);
+            if !thin.is_finite() {
+                continue;
+            }
             for (entry, scene) in obj.scenes().iter().zip(&scenes) {
                 if scene.soil().is_none() {
-                    continue;
-                }
-                let thin = model
-                    .wheels
-                    .iter()
-                    .filter_map(|w| w.params.grousers)
-                    .map(|g| g.thickness)
-                    .fold(f64::INFINITY, f64::min);
-                if !thin.is_finite() {
                     continue;
                 }
                 // the analytic level has no grid: its wheel is smooth, at the tip radius
