@@ -85,6 +85,13 @@ pub enum SlipSinkage {
     Excavation,
 }
 
+/// Default time between erosion passes (s). Erosion is a quasi-static relaxation: soil
+/// slides one node spacing h in about √(2h/g), 45 ms at 1 cm on Earth and 111 ms on the
+/// Moon, so a pass every 2.5 ms still relaxes it an order of magnitude faster than it
+/// could fall. On the SCM benchmark scene (dt 0.5 ms) passes every step and every fifth
+/// give the same drawbar pull to 1e-3 N, at 0.6 the commit time.
+pub const EROSION_INTERVAL: f64 = 2.5e-3;
+
 /// SCM switches.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ScmOptions {
@@ -101,6 +108,10 @@ pub struct ScmOptions {
     pub force_law: ForceLaw,
     pub soil_flow: bool,
     pub erosion: bool,
+    /// Time between erosion passes (s); 0 (or anything up to dt) erodes every step. Each
+    /// pass covers every node an object's window held since the last one, plus the margin.
+    /// Default [`EROSION_INTERVAL`].
+    pub erosion_interval: f64,
     pub slip_sinkage: SlipSinkage,
     /// Rankine passive pressure on wheels' side walls (`contact::scm::side_wall`). Default
     /// false: on, it changes the path of the whole-rover drawbar runs at s = 0.5 (exomars
@@ -510,6 +521,13 @@ fn resolve_scm(spec: &spec::ScmSpec, src: &SourceFile, errs: &mut Vec<InputError
             format!("{refresh} is out of range: valid [0, 5] grid spacings"),
         ));
     }
+    let erosion_interval = spec.erosion_interval.unwrap_or(EROSION_INTERVAL);
+    if !(erosion_interval.is_finite() && (0.0..=0.1).contains(&erosion_interval)) {
+        errs.push(src.error_at_key(
+            "scm.erosion_interval",
+            format!("{erosion_interval} is out of range: valid [0, 0.1] s"),
+        ));
+    }
     let sharpening = spec.gamma_sharpening.unwrap_or(2.4);
     if !(sharpening.is_finite() && (0.0..=10.0).contains(&sharpening)) {
         errs.push(src.error_at_key(
@@ -526,6 +544,7 @@ fn resolve_scm(spec: &spec::ScmSpec, src: &SourceFile, errs: &mut Vec<InputError
         force_law: [ForceLaw::BekkerJanosi, ForceLaw::Dlr2010][fl],
         soil_flow: spec.soil_flow.unwrap_or(true),
         erosion: spec.erosion.unwrap_or(true),
+        erosion_interval,
         side_walls: spec.side_walls.unwrap_or(false),
         passive_faces: spec.passive_faces.unwrap_or(true),
         gap_fill: spec.gap_fill.unwrap_or(true),

@@ -191,6 +191,9 @@ pub struct ScmSpec {
     /// Erosion to the angle of repose. Default true.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub erosion: Option<bool>,
+    /// Time between erosion passes (s; 0: every step). Default 2.5e-3.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub erosion_interval: Option<f64>,
     /// `off`, `empirical` (default) or `excavation`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub slip_sinkage: Option<String>,

@@ -135,8 +135,22 @@ fn displaced_volume_is_compacted_or_deposited_exactly_and_erosion_reaches_repose
     ));
     let mut sim = Simulation::new(&model, &sc, SimOptions::default()).unwrap();
     run_to_end(&mut sim);
+    // erosion runs every `scm.erosion_interval` (2.5 ms, five steps): the slopes below are
+    // checked just after a pass
+    let mut extra = 0;
+    while !sim.scm().unwrap().eroded_last_step() {
+        sim.step().unwrap();
+        extra += 1;
+        assert!(extra < 10, "no erosion pass in 10 steps");
+    }
     let scm = sim.scm().unwrap();
     let f = scm.flow;
+    assert!(
+        f.erosion_passes > 0 && f.erosion_passes < scm.counters.steps,
+        "erosion passes {} in {} steps: not every step",
+        f.erosion_passes,
+        scm.counters.steps
+    );
     eprintln!(
         "displaced {:.4e} m³, compacted {:.4e}, deposited {:.4e}, eroded {:.4e}, erosion residual {:.2e}",
         f.displaced, f.compacted, f.deposited, f.eroded, f.erosion_residual

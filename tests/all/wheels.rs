@@ -946,8 +946,11 @@ fn the_soil_between_grousers_is_carried_and_laid_behind_and_a_shallow_wheel_fill
         "no gap filled on mss-d"
     );
     assert!(taken > 0.0 && laid > 0.0, "taken {taken:e}, laid {laid:e}");
+    // (each counter sums millions of node-steps, each rounded at 1e-16: the identity is
+    // exact per transfer, and the sums' round-off, 1.0e-12 of `taken` here, grows with their
+    // length)
     assert!(
-        (taken - laid - carried).abs() <= 1e-12 * taken,
+        (taken - laid - carried).abs() <= 1e-10 * taken,
         "volume: taken {taken:e} against laid + carried {:e}",
         laid + carried
     );

@@ -133,6 +133,8 @@ pub struct ScmCounters {
 struct ObjScratch {
     active: bool,
     win: Window,
+    /// The union of the object's windows since the last erosion pass (empty: none).
+    erosion_box: Window,
     /// Committed soil over the window.
     nodes: Vec<Node>,
     /// Proposed soil over the window, valid where `staged` (elsewhere it is `nodes`).
@@ -308,6 +310,10 @@ pub struct ScmContact {
     pub flow: FlowCounters,
     dt: f64,
     erosion_scratch: soil_flow::ErosionScratch,
+    /// Time since the last erosion pass (s).
+    erosion_clock: f64,
+    /// Whether the last commit ran an erosion pass.
+    eroded: bool,
 }
 
 impl ScmContact {
@@ -338,6 +344,8 @@ impl ScmContact {
             flow: FlowCounters::default(),
             dt: 0.0,
             erosion_scratch: Default::default(),
+            erosion_clock: 0.0,
+            eroded: false,
         }
     }
 
@@ -472,6 +480,11 @@ impl ScmContact {
                 }
             }
         }
+    }
+
+    /// Whether the last step ended with an erosion pass (`scm.erosion_interval`).
+    pub fn eroded_last_step(&self) -> bool {
+        self.eroded
     }
 
     /// The contact state of object k in the last step.
@@ -2024,31 +2037,49 @@ impl ContactModel for ScmContact {
             self.max_ref = max_ref;
             self.counters.committed_nodes += committed;
         }
+        // erosion every `erosion_interval` (at least every step), over every node an object's
+        // window held since the last pass (and the margin): a pass covers each node the
+        // object pressed, deposited on or left
+        self.eroded = false;
         if opts.erosion {
-            for k in 0..self.objs.len() {
-                if !self.objs[k].active {
-                    continue;
+            for o in &mut self.objs {
+                if o.active {
+                    o.erosion_box = o.erosion_box.union(&o.win);
                 }
-                let w = self.objs[k].win;
-                let region = Window {
-                    i0: w.i0 - soil_flow::EROSION_MARGIN,
-                    j0: w.j0 - soil_flow::EROSION_MARGIN,
-                    ni: w.ni + 2 * soil_flow::EROSION_MARGIN as usize,
-                    nj: w.nj + 2 * soil_flow::EROSION_MARGIN as usize,
-                };
-                soil_flow::erode(
-                    &mut self.grid,
-                    &region,
-                    h,
-                    tan_psi,
-                    up_b,
-                    self.step,
-                    opts.loose_deposits
-                        .then_some((&self.objs[k].win, &self.objs[k].z[..])),
-                    opts.loose_deposits,
-                    &mut self.erosion_scratch,
-                    &mut self.flow,
-                );
+            }
+            self.erosion_clock += self.dt;
+            if self.erosion_clock >= opts.erosion_interval * (1.0 - 1e-9) {
+                self.erosion_clock = 0.0;
+                self.eroded = true;
+                self.flow.erosion_passes += 1;
+                for k in 0..self.objs.len() {
+                    let w = std::mem::take(&mut self.objs[k].erosion_box);
+                    if w.is_empty() {
+                        continue;
+                    }
+                    let region = Window {
+                        i0: w.i0 - soil_flow::EROSION_MARGIN,
+                        j0: w.j0 - soil_flow::EROSION_MARGIN,
+                        ni: w.ni + 2 * soil_flow::EROSION_MARGIN as usize,
+                        nj: w.nj + 2 * soil_flow::EROSION_MARGIN as usize,
+                    };
+                    // the room under the object: only where it is now (an object that left
+                    // the soil roofs nothing)
+                    let o = &self.objs[k];
+                    let roof = (opts.loose_deposits && o.active).then_some((&o.win, &o.z[..]));
+                    soil_flow::erode(
+                        &mut self.grid,
+                        &region,
+                        h,
+                        tan_psi,
+                        up_b,
+                        self.step,
+                        roof,
+                        opts.loose_deposits,
+                        &mut self.erosion_scratch,
+                        &mut self.flow,
+                    );
+                }
             }
         }
         self.counters.time_commit_s += t0.elapsed().as_secs_f64();
@@ -2122,6 +2153,10 @@ impl ContactModel for ScmContact {
             (
                 "scm.flow.erosion_sweeps".into(),
                 self.flow.erosion_sweeps as f64,
+            ),
+            (
+                "scm.flow.erosion_passes".into(),
+                self.flow.erosion_passes as f64,
             ),
             (
                 "scm.flow.erosion_capped_steps".into(),

@@ -89,6 +89,25 @@ impl Window {
     }
 
     /// Do two windows share nodes?
+    /// The smallest window holding both (`self` if `o` is empty, and the other way round).
+    pub fn union(&self, o: &Window) -> Window {
+        if o.is_empty() {
+            return *self;
+        }
+        if self.is_empty() {
+            return *o;
+        }
+        let (i0, j0) = (self.i0.min(o.i0), self.j0.min(o.j0));
+        let i1 = (self.i0 + self.ni as i64).max(o.i0 + o.ni as i64);
+        let j1 = (self.j0 + self.nj as i64).max(o.j0 + o.nj as i64);
+        Window {
+            i0,
+            j0,
+            ni: (i1 - i0) as usize,
+            nj: (j1 - j0) as usize,
+        }
+    }
+
     pub fn overlaps(&self, o: &Window) -> bool {
         !self.is_empty()
             && !o.is_empty()

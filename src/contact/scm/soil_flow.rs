@@ -71,7 +71,9 @@ pub struct FlowCounters {
     /// Largest slope excess left after erosion (rise/run beyond tan ψ).
     pub erosion_residual: f64,
     pub erosion_sweeps: u64,
-    /// Steps whose erosion stopped at the sweep cap.
+    /// Erosion passes (one per `scm.erosion_interval`).
+    pub erosion_passes: u64,
+    /// Erosion passes (per object) that stopped at the sweep cap.
     pub erosion_capped: u64,
 }
 
@@ -92,11 +94,11 @@ pub struct NodeFlow {
 pub struct Border {
     /// Dense window index of each border node.
     node: Vec<usize>,
-    /// Its window-local coordinates (node units).
-    x: Vec<f64>,
-    y: Vec<f64>,
+    /// Its window-local coordinates (node units; whole numbers, exact in f32).
+    x: Vec<f32>,
+    y: Vec<f32>,
     /// One weight per border node (scratch of [`spread`]).
-    w: Vec<f64>,
+    w: Vec<f32>,
     /// Deposit height at each border node (m), summed over the step's sources in order.
     dep: Vec<f64>,
     /// The excavated part of it (m), kept apart: it is placed whole.
@@ -115,8 +117,8 @@ impl Border {
 
     fn push(&mut self, k: usize, li: usize, lj: usize) {
         self.node.push(k);
-        self.x.push(li as f64);
-        self.y.push(lj as f64);
+        self.x.push(li as f32);
+        self.y.push(lj as f32);
     }
 }
 
@@ -125,11 +127,16 @@ impl Border {
 /// deposits. The weight cos θ / d is (Δr · dir)⁺ / |Δr|²: no square roots. Returns the volume
 /// placed (0 when no border node lies ahead). `avx2`: the CPU supports AVX2 (the AVX2 kernel
 /// is used).
+///
+/// The weights are computed in f32 (Δr is whole node units, exact; the division correctly
+/// rounded, so the same on every CPU), eight at a time: the f64 division was the spread's
+/// bottleneck. They only share out the volume: their sum and the deposits are in f64, so
+/// the volume placed is `volume` to f64 round-off whatever the weights' precision.
 #[inline(always)]
 fn spread(
     h: f64,
     border: &mut Border,
-    (fi, fj): (f64, f64),
+    (fi, fj): (f32, f32),
     dir: [f64; 2],
     volume: f64,
     avx2: bool,
@@ -137,6 +144,7 @@ fn spread(
     let n = border.node.len();
     let Border { x, y, w, dep, .. } = border;
     let (x, y, w, dep) = (&x[..n], &y[..n], &mut w[..n], &mut dep[..n]);
+    let dir = [dir[0] as f32, dir[1] as f32];
     #[cfg(target_arch = "x86_64")]
     if avx2 {
         // SAFETY: `avx2` is true only on a CPU that supports AVX2 (`simd::with_avx2`).
@@ -148,74 +156,98 @@ fn spread(
 }
 
 /// [`spread_kernel`] written out in AVX2: the same IEEE operations in the same order (so the
-/// same results), four weights at a time, each chunk's four weights joining the four
-/// partial sums as they are computed (no second pass over `w` for the sum).
+/// same results), eight weights at a time (then four, then one by one, as the kernel's
+/// chunks), each chunk's weights joining the eight f64 partial sums as they are computed (no
+/// second pass over `w` for the sum; two chains of additions, not one).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[allow(clippy::too_many_arguments)]
 fn spread_avx2(
-    x: &[f64],
-    y: &[f64],
-    fi: f64,
-    fj: f64,
-    dir: [f64; 2],
+    x: &[f32],
+    y: &[f32],
+    fi: f32,
+    fj: f32,
+    dir: [f32; 2],
     h: f64,
     volume: f64,
-    w: &mut [f64],
+    w: &mut [f32],
     dep: &mut [f64],
 ) -> f64 {
     use std::arch::x86_64::{
-        _mm256_add_pd, _mm256_div_pd, _mm256_loadu_pd, _mm256_max_pd, _mm256_mul_pd,
-        _mm256_set1_pd, _mm256_setzero_pd, _mm256_storeu_pd, _mm256_sub_pd,
+        _mm_add_ps, _mm_div_ps, _mm_loadu_ps, _mm_max_ps, _mm_mul_ps, _mm_set1_ps, _mm_setzero_ps,
+        _mm_storeu_ps, _mm_sub_ps, _mm256_add_pd, _mm256_add_ps, _mm256_castps256_ps128,
+        _mm256_cvtps_pd, _mm256_div_ps, _mm256_extractf128_ps, _mm256_loadu_ps, _mm256_max_ps,
+        _mm256_mul_ps, _mm256_set1_ps, _mm256_setzero_pd, _mm256_setzero_ps, _mm256_storeu_pd,
+        _mm256_storeu_ps, _mm256_sub_ps,
     };
     let n = w.len().min(x.len()).min(y.len()).min(dep.len());
     let (w, x, y, dep) = (&mut w[..n], &x[..n], &y[..n], &mut dep[..n]);
-    let full = n - n % 4;
-    let (vfi, vfj) = (_mm256_set1_pd(fi), _mm256_set1_pd(fj));
-    let (d0, d1) = (_mm256_set1_pd(dir[0]), _mm256_set1_pd(dir[1]));
-    let zero = _mm256_setzero_pd();
-    let mut acc = zero;
+    // partial sums of lanes 0–3 and 4–7 of each chunk of eight
+    let (mut acc, mut acc_hi) = (_mm256_setzero_pd(), _mm256_setzero_pd());
     let mut k = 0;
-    while k < full {
-        // SAFETY: k + 4 ≤ full ≤ n, the length of x, y and w
+    {
+        let (vfi, vfj) = (_mm256_set1_ps(fi), _mm256_set1_ps(fj));
+        let (d0, d1) = (_mm256_set1_ps(dir[0]), _mm256_set1_ps(dir[1]));
+        let zero = _mm256_setzero_ps();
+        while k + 8 <= n {
+            // SAFETY: k + 8 ≤ n, the length of x, y and w
+            let (bx, by) = unsafe {
+                (
+                    _mm256_loadu_ps(x.as_ptr().add(k)),
+                    _mm256_loadu_ps(y.as_ptr().add(k)),
+                )
+            };
+            let (dx, dy) = (_mm256_sub_ps(bx, vfi), _mm256_sub_ps(by, vfj));
+            let along = _mm256_add_ps(_mm256_mul_ps(dx, d0), _mm256_mul_ps(dy, d1));
+            // max(along, +0): along where along > 0, else +0.0 (as the scalar select)
+            let ahead = _mm256_max_ps(along, zero);
+            let d2 = _mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy));
+            let v = _mm256_div_ps(ahead, d2);
+            // SAFETY: as above
+            unsafe { _mm256_storeu_ps(w.as_mut_ptr().add(k), v) };
+            acc = _mm256_add_pd(acc, _mm256_cvtps_pd(_mm256_castps256_ps128(v)));
+            acc_hi = _mm256_add_pd(acc_hi, _mm256_cvtps_pd(_mm256_extractf128_ps::<1>(v)));
+            k += 8;
+        }
+    }
+    if k + 4 <= n {
+        let (vfi, vfj) = (_mm_set1_ps(fi), _mm_set1_ps(fj));
+        let (d0, d1) = (_mm_set1_ps(dir[0]), _mm_set1_ps(dir[1]));
+        // SAFETY: k + 4 ≤ n, the length of x, y and w
         let (bx, by) = unsafe {
             (
-                _mm256_loadu_pd(x.as_ptr().add(k)),
-                _mm256_loadu_pd(y.as_ptr().add(k)),
+                _mm_loadu_ps(x.as_ptr().add(k)),
+                _mm_loadu_ps(y.as_ptr().add(k)),
             )
         };
-        let (dx, dy) = (_mm256_sub_pd(bx, vfi), _mm256_sub_pd(by, vfj));
-        let along = _mm256_add_pd(_mm256_mul_pd(dx, d0), _mm256_mul_pd(dy, d1));
-        // max(along, +0): along where along > 0, else +0.0 (as the scalar select)
-        let ahead = _mm256_max_pd(along, zero);
-        let d2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
-        let v = _mm256_div_pd(ahead, d2);
+        let (dx, dy) = (_mm_sub_ps(bx, vfi), _mm_sub_ps(by, vfj));
+        let along = _mm_add_ps(_mm_mul_ps(dx, d0), _mm_mul_ps(dy, d1));
+        let ahead = _mm_max_ps(along, _mm_setzero_ps());
+        let d2 = _mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy));
+        let v = _mm_div_ps(ahead, d2);
         // SAFETY: as above
-        unsafe { _mm256_storeu_pd(w.as_mut_ptr().add(k), v) };
-        acc = _mm256_add_pd(acc, v);
+        unsafe { _mm_storeu_ps(w.as_mut_ptr().add(k), v) };
+        acc = _mm256_add_pd(acc, _mm256_cvtps_pd(v));
         k += 4;
     }
-    let mut lanes = [0.0_f64; 4];
-    // SAFETY: `lanes` holds four f64
-    unsafe { _mm256_storeu_pd(lanes.as_mut_ptr(), acc) };
-    let mut rest = 0.0;
-    for ((wv, &bx), &by) in w[full..].iter_mut().zip(&x[full..]).zip(&y[full..]) {
-        *wv = weight(bx - fi, by - fj, dir);
-        rest += *wv;
+    let mut lanes = [0.0_f64; 8];
+    // SAFETY: `lanes` holds eight f64
+    unsafe {
+        _mm256_storeu_pd(lanes.as_mut_ptr(), acc);
+        _mm256_storeu_pd(lanes.as_mut_ptr().add(4), acc_hi);
     }
-    place(
-        w,
-        dep,
-        (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + rest,
-        h,
-        volume,
-    )
+    let mut rest = 0.0;
+    for ((wv, &bx), &by) in w[k..].iter_mut().zip(&x[k..]).zip(&y[k..]) {
+        *wv = weight(bx - fi, by - fj, dir);
+        rest += f64::from(*wv);
+    }
+    place(w, dep, sum_lanes(&lanes) + rest, h, volume)
 }
 
 /// The weight cos θ / d of a border node at (dx, dy) from the source (node units), looking
 /// along `dir`: (Δr · dir)⁺ / |Δr|².
 #[inline(always)]
-fn weight(dx: f64, dy: f64, dir: [f64; 2]) -> f64 {
+fn weight(dx: f32, dy: f32, dir: [f32; 2]) -> f32 {
     let along = dx * dir[0] + dy * dir[1];
     let ahead = if along > 0.0 { along } else { 0.0 };
     ahead / (dx * dx + dy * dy)
@@ -224,33 +256,39 @@ fn weight(dx: f64, dy: f64, dir: [f64; 2]) -> f64 {
 /// Raise the deposits `dep` by the share w / `wsum` of `volume` (m³; heights in m on cells
 /// h × h). Returns the volume placed: 0 when no weight is positive.
 #[inline(always)]
-fn place(w: &[f64], dep: &mut [f64], wsum: f64, h: f64, volume: f64) -> f64 {
+fn place(w: &[f32], dep: &mut [f64], wsum: f64, h: f64, volume: f64) -> f64 {
     if wsum <= 0.0 {
         return 0.0;
     }
     let scale = volume / (h * h) / wsum;
     // a zero weight adds +0.0 (the deposits hold no −0.0): the same sums as skipping it
     for (d, &v) in dep.iter_mut().zip(w.iter()) {
-        *d += scale * v;
+        *d += scale * f64::from(v);
     }
     volume
 }
 
+/// The eight partial sums of the weights, added in one fixed order.
+#[inline(always)]
+fn sum_lanes(a: &[f64; 8]) -> f64 {
+    ((a[0] + a[4]) + (a[1] + a[5])) + ((a[2] + a[6]) + (a[3] + a[7]))
+}
+
 /// The weights of border nodes at (x, y) seen from (fi, fj) (node units; a border node is
-/// never the source, so |Δr|² ≥ 1) into `w`, their sum in four interleaved partial sums,
-/// and the deposits `dep` (one per border node) raised by the normalised share of `volume`.
-/// Branch-free over plain slices, so that both loops vectorise.
+/// never the source, so |Δr|² ≥ 1) into `w`, their sum (in f64) in eight interleaved partial
+/// sums (a last chunk of four joins the first four), and the deposits `dep` (one per border node) raised by the normalised share of
+/// `volume`. Branch-free over plain slices, so that both loops vectorise.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn spread_kernel(
-    x: &[f64],
-    y: &[f64],
-    fi: f64,
-    fj: f64,
-    dir: [f64; 2],
+    x: &[f32],
+    y: &[f32],
+    fi: f32,
+    fj: f32,
+    dir: [f32; 2],
     h: f64,
     volume: f64,
-    w: &mut [f64],
+    w: &mut [f32],
     dep: &mut [f64],
 ) -> f64 {
     let n = w.len().min(x.len()).min(y.len()).min(dep.len());
@@ -258,24 +296,23 @@ fn spread_kernel(
     for ((w, &bx), &by) in w.iter_mut().zip(x).zip(y) {
         *w = weight(bx - fi, by - fj, dir);
     }
-    let mut acc = [0.0_f64; 4];
-    let chunks = w.chunks_exact(4);
-    let mut rest = 0.0;
-    for &v in chunks.remainder() {
-        rest += v;
-    }
+    let mut acc = [0.0_f64; 8];
+    let chunks = w.chunks_exact(8);
+    let tail = chunks.remainder();
     for c in chunks {
-        for l in 0..4 {
-            acc[l] += c[l];
+        for l in 0..8 {
+            acc[l] += f64::from(c[l]);
         }
     }
-    place(
-        w,
-        dep,
-        (acc[0] + acc[1]) + (acc[2] + acc[3]) + rest,
-        h,
-        volume,
-    )
+    let ones = tail.len() % 4;
+    for (a, &v) in acc.iter_mut().zip(&tail[..tail.len() - ones]) {
+        *a += f64::from(v);
+    }
+    let mut rest = 0.0;
+    for &v in &tail[tail.len() - ones..] {
+        rest += f64::from(v);
+    }
+    place(w, dep, sum_lanes(&acc) + rest, h, volume)
 }
 
 /// Displacement, deposition and excavation of one object's window. `nodes` is the
@@ -402,7 +439,7 @@ fn displace_with(
         if !contact[k] {
             continue;
         }
-        let at = (li as f64, lj as f64);
+        let at = (li as f32, lj as f32);
         // the plastic increment, and loose soil pressed out of the node's top layer (the
         // contact stage lowered z_ref by it; excavation comes below)
         let pressed = nodes[k].z_ref - next[k].z_ref;
@@ -970,6 +1007,62 @@ mod tests {
         return std::arch::is_x86_feature_detected!("avx2");
         #[cfg(not(target_arch = "x86_64"))]
         false
+    }
+
+    #[test]
+    fn the_avx2_spread_places_what_the_portable_one_does_and_conserves_volume() {
+        // borders of every length 0..40 around random sources and directions
+        let mut seed = 987_u64;
+        let mut next = |m: u64| {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 33) % m
+        };
+        let (h, volume) = (0.01, 3.7e-7);
+        let mut placed_cases = 0;
+        for n in 0..40 {
+            let mut border = Border::default();
+            for _ in 0..n {
+                border.push(0, next(30) as usize, next(30) as usize);
+            }
+            border.w.resize(n, 0.0);
+            let src = (next(30) as f32, next(30) as f32);
+            // (a border node is never the source)
+            if border.x.iter().zip(&border.y).any(|(&x, &y)| (x, y) == src) {
+                continue;
+            }
+            let a = next(628) as f64 / 100.0;
+            let dir = [a.cos(), a.sin()];
+            let mut portable = vec![0.0; n];
+            let dir32 = [dir[0] as f32, dir[1] as f32];
+            let (x, y) = (border.x.clone(), border.y.clone());
+            let p = spread_kernel(
+                &x,
+                &y,
+                src.0,
+                src.1,
+                dir32,
+                h,
+                volume,
+                &mut border.w,
+                &mut portable,
+            );
+            border.dep = vec![0.0; n];
+            let c = spread(h, &mut border, src, dir, volume, avx2_detected());
+            assert_eq!(p, c, "border of {n}: placed");
+            assert_eq!(border.dep, portable, "border of {n}: deposits");
+            if p > 0.0 {
+                let sum: f64 = portable.iter().sum::<f64>() * h * h;
+                assert!(
+                    (sum - volume).abs() <= 1e-14 * volume,
+                    "border of {n}: deposits hold {sum:e} m³ of {volume:e}"
+                );
+                placed_cases += 1;
+            }
+        }
+        assert!(placed_cases > 30, "only {placed_cases} borders took volume");
+        println!("the spread kernels agreed on 40 borders ({placed_cases} placed volume)");
     }
 
     #[test]
