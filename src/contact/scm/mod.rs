@@ -18,6 +18,7 @@
 //! them after the integrator has moved the bodies (DESIGN.md §5 step order).
 
 pub mod patch;
+pub mod powf;
 pub mod pressure;
 pub mod raster;
 pub mod shear;
@@ -1404,9 +1405,24 @@ impl ScmContact {
                         xmax = xmax.max(i);
                         ymin = ymin.min(j);
                         ymax = ymax.max(j);
-                        let z = (node.z_ref - zb[li]).max(0.0);
-                        zn[li] = if n_exp == 1.0 { z } else { z.powf(n_exp) };
+                        // z here, z^n below
+                        zn[li] = (node.z_ref - zb[li]).max(0.0);
                     }
+                }
+            }
+            // z^n at the contact nodes, four at a time
+            if n_exp != 1.0 {
+                let zn = &mut o.zn[..];
+                let mut quads = o.cnodes.chunks_exact(4);
+                for c in &mut quads {
+                    let z = [zn[c[0].0], zn[c[1].0], zn[c[2].0], zn[c[3].0]];
+                    let p = powf::powf4(z, n_exp);
+                    for (&(q, _, _), p) in c.iter().zip(p) {
+                        zn[q] = p;
+                    }
+                }
+                for &(q, _, _) in quads.remainder() {
+                    zn[q] = powf::powf1(zn[q], n_exp);
                 }
             }
             let any = !o.cnodes.is_empty();
