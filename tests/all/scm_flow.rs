@@ -716,3 +716,60 @@ fn a_wheel_pushed_sideways_in_a_driven_wheels_rut_meets_more_lateral_force_than_
         );
     }
 }
+
+#[test]
+fn erosion_every_five_steps_gives_the_pull_sinkage_and_eroded_volume_of_erosion_every_step() {
+    // a driven wheel at s = 0.5 throws soil behind and beside it; erosion every step against
+    // the default `scm.erosion_interval` (2.5 ms: every fifth step at dt 0.5 ms)
+    let model = single_wheel();
+    let run = |interval: &str| {
+        let sc = scene(&wheel_text(
+            &model,
+            "slip = 0.5",
+            &format!("soil_flow = true\nerosion = true\n{interval}"),
+        ));
+        let mut sim = Simulation::new(&model, &sc, SimOptions::default()).unwrap();
+        let dt = sim.dt;
+        let out = sim.run();
+        (out, dt)
+    };
+    let ((every, dt), (fifth, _)) = rayon::join(|| run("erosion_interval = 0"), || run(""));
+    assert_eq!(dt, 5e-4, "the scene's time step");
+    let counter = |o: &Outcome, name: &str| {
+        o.contact_counters
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|&(_, v)| v)
+            .unwrap_or_else(|| panic!("no counter {name}"))
+    };
+    let passes = |o: &Outcome| counter(o, "scm.flow.erosion_passes");
+    assert!(
+        passes(&fifth) > 0.0 && passes(&fifth) < 0.21 * passes(&every),
+        "erosion passes: {} every step, {} at the interval",
+        passes(&every),
+        passes(&fifth)
+    );
+    let eroded = |o: &Outcome| counter(o, "scm.flow.eroded_m3");
+    assert!(eroded(&every) > 0.0, "nothing eroded");
+    for (name, a, b, tol) in [
+        (
+            "drawbar pull (N)",
+            mean(&every, "drawbar_pull_n"),
+            mean(&fifth, "drawbar_pull_n"),
+            0.005,
+        ),
+        (
+            "sinkage (m)",
+            mean(&every, "sinkage_m.wheel"),
+            mean(&fifth, "sinkage_m.wheel"),
+            0.005,
+        ),
+        ("eroded volume (m³)", eroded(&every), eroded(&fifth), 0.02),
+    ] {
+        eprintln!(
+            "{name}: every step {a:.6e}, every fifth {b:.6e} ({:+.3} %)",
+            100.0 * (b / a - 1.0)
+        );
+        assert_rel(name, b, a, tol);
+    }
+}

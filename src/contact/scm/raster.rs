@@ -88,7 +88,6 @@ impl Window {
         i >= self.i0 && j >= self.j0 && i < self.i0 + self.ni as i64 && j < self.j0 + self.nj as i64
     }
 
-    /// Do two windows share nodes?
     /// The smallest window holding both (`self` if `o` is empty, and the other way round).
     pub fn union(&self, o: &Window) -> Window {
         if o.is_empty() {
@@ -108,6 +107,7 @@ impl Window {
         }
     }
 
+    /// Do two windows share nodes?
     pub fn overlaps(&self, o: &Window) -> bool {
         !self.is_empty()
             && !o.is_empty()

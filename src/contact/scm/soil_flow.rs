@@ -129,9 +129,10 @@ impl Border {
 /// is used).
 ///
 /// The weights are computed in f32 (Δr is whole node units, exact; the division correctly
-/// rounded, so the same on every CPU), eight at a time: the f64 division was the spread's
-/// bottleneck. They only share out the volume: their sum and the deposits are in f64, so
-/// the volume placed is `volume` to f64 round-off whatever the weights' precision.
+/// rounded, so the same on every CPU), eight at a time: in f64 the weights' loop waited on
+/// its divisions (four per instruction) and on one chain of additions. They only share out
+/// the volume: their sum and the deposits are in f64, so the volume placed is `volume` to
+/// f64 round-off whatever the weights' precision.
 #[inline(always)]
 fn spread(
     h: f64,
@@ -276,8 +277,9 @@ fn sum_lanes(a: &[f64; 8]) -> f64 {
 
 /// The weights of border nodes at (x, y) seen from (fi, fj) (node units; a border node is
 /// never the source, so |Δr|² ≥ 1) into `w`, their sum (in f64) in eight interleaved partial
-/// sums (a last chunk of four joins the first four), and the deposits `dep` (one per border node) raised by the normalised share of
-/// `volume`. Branch-free over plain slices, so that both loops vectorise.
+/// sums (a last chunk of four joins the first four), and the deposits `dep` (one per border
+/// node) raised by the normalised share of `volume`. Branch-free over plain slices, so that
+/// both loops vectorise.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn spread_kernel(
