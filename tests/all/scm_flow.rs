@@ -728,7 +728,7 @@ fn erosion_every_five_steps_gives_the_pull_sinkage_and_eroded_volume_of_erosion_
             "slip = 0.5",
             &format!("soil_flow = true\nerosion = true\n{interval}"),
         ));
-        let mut sim = Simulation::new(&model, &sc, SimOptions::default()).unwrap();
+        let sim = Simulation::new(&model, &sc, SimOptions::default()).unwrap();
         let dt = sim.dt;
         let out = sim.run();
         (out, dt)
