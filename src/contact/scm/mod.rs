@@ -311,10 +311,8 @@ pub struct ScmContact {
     pub flow: FlowCounters,
     dt: f64,
     erosion_scratch: soil_flow::ErosionScratch,
-    /// Time since the last erosion pass (s).
+    /// Time since the last erosion pass (s): 0 just after one.
     erosion_clock: f64,
-    /// Whether the last commit ran an erosion pass.
-    eroded: bool,
 }
 
 impl ScmContact {
@@ -346,7 +344,6 @@ impl ScmContact {
             dt: 0.0,
             erosion_scratch: Default::default(),
             erosion_clock: 0.0,
-            eroded: false,
         }
     }
 
@@ -485,7 +482,7 @@ impl ScmContact {
 
     /// Whether the last step ended with an erosion pass (`scm.erosion_interval`).
     pub fn eroded_last_step(&self) -> bool {
-        self.eroded
+        self.cfg.options.erosion && self.counters.steps > 0 && self.erosion_clock == 0.0
     }
 
     /// The contact state of object k in the last step.
@@ -2056,7 +2053,6 @@ impl ContactModel for ScmContact {
         // erosion every `erosion_interval` (at least every step), over every node an object's
         // window held since the last pass (and the margin): a pass covers each node the
         // object pressed, deposited on or left
-        self.eroded = false;
         if opts.erosion {
             for o in &mut self.objs {
                 if o.active {
@@ -2066,7 +2062,6 @@ impl ContactModel for ScmContact {
             self.erosion_clock += self.dt;
             if self.erosion_clock >= opts.erosion_interval * (1.0 - 1e-9) {
                 self.erosion_clock = 0.0;
-                self.eroded = true;
                 self.flow.erosion_passes += 1;
                 for k in 0..self.objs.len() {
                     let w = std::mem::take(&mut self.objs[k].erosion_box);

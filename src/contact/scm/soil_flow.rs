@@ -157,8 +157,8 @@ fn spread(
 }
 
 /// [`spread_kernel`] written out in AVX2: the same IEEE operations in the same order (so the
-/// same results), eight weights at a time (then four, then one by one, as the kernel's
-/// chunks), each chunk's weights joining the eight f64 partial sums as they are computed (no
+/// same results), eight weights at a time (the last chunk of four and the rest one by one,
+/// as the kernel's chunks), each chunk's weights joining the eight f64 partial sums as they are computed (no
 /// second pass over `w` for the sum; two chains of additions, not one).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
@@ -175,11 +175,9 @@ fn spread_avx2(
     dep: &mut [f64],
 ) -> f64 {
     use std::arch::x86_64::{
-        _mm_add_ps, _mm_div_ps, _mm_loadu_ps, _mm_max_ps, _mm_mul_ps, _mm_set1_ps, _mm_setzero_ps,
-        _mm_storeu_ps, _mm_sub_ps, _mm256_add_pd, _mm256_add_ps, _mm256_castps256_ps128,
-        _mm256_cvtps_pd, _mm256_div_ps, _mm256_extractf128_ps, _mm256_loadu_ps, _mm256_max_ps,
-        _mm256_mul_ps, _mm256_set1_ps, _mm256_setzero_pd, _mm256_setzero_ps, _mm256_storeu_pd,
-        _mm256_storeu_ps, _mm256_sub_ps,
+        _mm256_add_pd, _mm256_add_ps, _mm256_castps256_ps128, _mm256_cvtps_pd, _mm256_div_ps,
+        _mm256_extractf128_ps, _mm256_loadu_ps, _mm256_max_ps, _mm256_mul_ps, _mm256_set1_ps,
+        _mm256_setzero_pd, _mm256_setzero_ps, _mm256_storeu_pd, _mm256_storeu_ps, _mm256_sub_ps,
     };
     let n = w.len().min(x.len()).min(y.len()).min(dep.len());
     let (w, x, y, dep) = (&mut w[..n], &x[..n], &y[..n], &mut dep[..n]);
@@ -211,34 +209,25 @@ fn spread_avx2(
             k += 8;
         }
     }
-    if k + 4 <= n {
-        let (vfi, vfj) = (_mm_set1_ps(fi), _mm_set1_ps(fj));
-        let (d0, d1) = (_mm_set1_ps(dir[0]), _mm_set1_ps(dir[1]));
-        // SAFETY: k + 4 ≤ n, the length of x, y and w
-        let (bx, by) = unsafe {
-            (
-                _mm_loadu_ps(x.as_ptr().add(k)),
-                _mm_loadu_ps(y.as_ptr().add(k)),
-            )
-        };
-        let (dx, dy) = (_mm_sub_ps(bx, vfi), _mm_sub_ps(by, vfj));
-        let along = _mm_add_ps(_mm_mul_ps(dx, d0), _mm_mul_ps(dy, d1));
-        let ahead = _mm_max_ps(along, _mm_setzero_ps());
-        let d2 = _mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy));
-        let v = _mm_div_ps(ahead, d2);
-        // SAFETY: as above
-        unsafe { _mm_storeu_ps(w.as_mut_ptr().add(k), v) };
-        acc = _mm256_add_pd(acc, _mm256_cvtps_pd(v));
-        k += 4;
-    }
     let mut lanes = [0.0_f64; 8];
     // SAFETY: `lanes` holds eight f64
     unsafe {
         _mm256_storeu_pd(lanes.as_mut_ptr(), acc);
         _mm256_storeu_pd(lanes.as_mut_ptr().add(4), acc_hi);
     }
+    // a last chunk of four joins the first four partial sums, the rest one by one (the
+    // kernel's order; scalar f32 operations are the lanes' own)
+    let four = k + (n - k) / 4 * 4;
+    for ((wv, (&bx, &by)), lane) in w[k..four]
+        .iter_mut()
+        .zip(x[k..four].iter().zip(&y[k..four]))
+        .zip(lanes.iter_mut())
+    {
+        *wv = weight(bx - fi, by - fj, dir);
+        *lane += f64::from(*wv);
+    }
     let mut rest = 0.0;
-    for ((wv, &bx), &by) in w[k..].iter_mut().zip(&x[k..]).zip(&y[k..]) {
+    for ((wv, &bx), &by) in w[four..].iter_mut().zip(&x[four..]).zip(&y[four..]) {
         *wv = weight(bx - fi, by - fj, dir);
         rest += f64::from(*wv);
     }
