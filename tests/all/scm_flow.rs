@@ -116,6 +116,58 @@ fn a_soil_contact_step_allocates_nothing_after_warm_up() {
     assert_eq!(allocations, 0, "allocations in 400 SCM steps after warm-up");
 }
 
+/// Each wheel keeps the soil of its window from step to step, reading the grid again only
+/// when the window moves or another write (erosion, a gap's soil laid behind) touched it:
+/// after every step the kept windows equal the grid. A grousered wheel on a grid that
+/// resolves its grousers, so that full gaps take soil in the evaluation (written back at the
+/// commit), with soil flow, erosion and loose deposits on.
+#[test]
+fn the_soil_windows_kept_between_steps_equal_the_grid() {
+    let design = Design::load(&repo_path("designs/single-wheel/single-wheel.toml"))
+        .unwrap()
+        .with_key("wheel.width", toml::Value::Float(0.2))
+        .unwrap();
+    let grousers: toml::Value =
+        toml::from_str::<toml::Table>("g = { count = 12, height = 0.015, thickness = 0.012 }")
+            .unwrap()["g"]
+            .clone();
+    let model = Model::compile(&design.with_key("wheel.grousers", grousers).unwrap()).unwrap();
+    let sc = Scene::load(&repo_path("objectives/scenes/scm-benchmark.toml"))
+        .unwrap()
+        .with_key("rig.slip", toml::Value::Float(0.5))
+        .unwrap();
+    let options = SimOptions {
+        record_series: false,
+        ..SimOptions::default()
+    };
+    let mut sim = Simulation::new(&model, &sc, options).unwrap();
+    let mut worst = 0;
+    for step in 0..4000 {
+        sim.step().expect("step");
+        let off = sim.scm().unwrap().kept_windows_off_the_grid();
+        assert_eq!(
+            off, 0,
+            "step {step}: {off} kept window nodes differ from the grid"
+        );
+        worst = worst.max(off);
+    }
+    let scm = sim.scm().unwrap();
+    eprintln!(
+        "4000 steps: {} full-gap node-steps, {} erosion passes, {:.3e} m³ taken by gaps, \
+         kept windows always equal to the grid",
+        scm.counters.full_gap_nodes, scm.flow.erosion_passes, scm.counters.gap_taken_m3
+    );
+    assert!(
+        scm.counters.full_gap_nodes > 0,
+        "no gap filled: the case tests too little"
+    );
+    assert!(
+        scm.flow.erosion_passes > 0 && scm.flow.eroded > 0.0,
+        "no erosion moved soil"
+    );
+    assert_eq!(worst, 0);
+}
+
 /// Step a simulation to its end.
 fn run_to_end(sim: &mut Simulation) {
     let n = (sim.timing.duration / sim.dt).round() as usize;

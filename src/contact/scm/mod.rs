@@ -155,6 +155,12 @@ struct NodeShear {
 struct ObjScratch {
     active: bool,
     win: Window,
+    /// `nodes` holds what the grid holds over `win` (the object's own commit keeps it so, and
+    /// any other write over the window clears it): the next step over the same window reads
+    /// nothing.
+    synced: bool,
+    /// `nodes` holds soil a full gap took this step (`fill_gaps`), written back at commit.
+    proposed: bool,
     /// The union of the object's windows since the last erosion pass (empty: none).
     erosion_box: Window,
     /// Committed soil over the window.
@@ -447,15 +453,20 @@ impl ScmContact {
             let j0 = (ymin / h).floor() as i64 - 1;
             let i1 = (xmax / h).ceil() as i64 + 1;
             let j1 = (ymax / h).ceil() as i64 + 1;
-            o.win = Window {
+            let win = Window {
                 i0,
                 j0,
                 ni: (i1 - i0 + 1) as usize,
                 nj: (j1 - j0 + 1) as usize,
             };
+            if !(o.synced && !o.proposed && win == o.win) {
+                self.grid
+                    .read_window(win.i0, win.j0, win.ni, win.nj, &mut o.nodes);
+                o.win = win;
+                o.synced = true;
+                o.proposed = false;
+            }
             let n = o.win.len();
-            self.grid
-                .read_window(o.win.i0, o.win.j0, o.win.ni, o.win.nj, &mut o.nodes);
             o.z.clear();
             o.z.resize(n, f64::INFINITY);
             o.tri.clear();
@@ -502,6 +513,23 @@ impl ScmContact {
                 }
             }
         }
+    }
+
+    /// The nodes where an object's kept window (the soil it read, kept from step to step while
+    /// the window stays put and no other write touches it) differs from the grid: 0 unless
+    /// that bookkeeping is wrong. A check for tests (it reads every window again).
+    pub fn kept_windows_off_the_grid(&self) -> usize {
+        let mut grid = Vec::new();
+        self.objs
+            .iter()
+            .filter(|o| o.synced && !o.proposed)
+            .map(|o| {
+                let w = o.win;
+                self.grid.read_window(w.i0, w.j0, w.ni, w.nj, &mut grid);
+                grid.iter().zip(&o.nodes).filter(|(a, b)| a != b).count()
+                    + grid.len().abs_diff(o.nodes.len())
+            })
+            .sum()
     }
 
     /// Whether the last step ended with an erosion pass (`scm.erosion_interval`).
@@ -1065,6 +1093,9 @@ fn fill_gaps(
             node.loose_sink = node.loose_sink.min(node.loose);
             o.gap_load[g as usize] += d * h * h;
             o.gap_taken[q] = true;
+            // (the window now holds proposed soil: an evaluation before the commit reads
+            // the committed soil again)
+            o.proposed = true;
             taken += d * h * h;
         }
     }
@@ -1977,7 +2008,8 @@ impl ContactModel for ScmContact {
             let u = self.grid.rot_wb().inverse() * Vector3::z();
             [u.x, u.y, u.z]
         };
-        for o in &mut self.objs {
+        for k in 0..self.objs.len() {
+            let o = &mut self.objs[k];
             if !o.active {
                 continue;
             }
@@ -2028,7 +2060,7 @@ impl ContactModel for ScmContact {
                     let q = lj * ni + li..lj * ni + li + len;
                     let (staged, next) = (&o.staged[q.clone()], &o.next[q.clone()]);
                     let taken = taken.get(q.clone()).unwrap_or(&[]);
-                    let (nodes, dep) = (&o.nodes[q.clone()], &o.dep[q]);
+                    let (nodes, dep) = (&mut o.nodes[q.clone()], &o.dep[q]);
                     let takes = &mut takes[..len];
                     let mut any = 0;
                     for m in 0..len {
@@ -2043,6 +2075,14 @@ impl ContactModel for ScmContact {
                     let mut seg = (any != 0).then(|| self.grid.segment_mut(i, j, len));
                     for m in 0..len {
                         let t = takes[m];
+                        let z_ref = if staged[m] {
+                            next[m].z_ref
+                        } else {
+                            nodes[m].z_ref
+                        };
+                        if z_ref > max_ref {
+                            max_ref = z_ref;
+                        }
                         if let Some(grid_nodes) = seg.as_deref_mut()
                             && t != 0
                         {
@@ -2060,14 +2100,8 @@ impl ContactModel for ScmContact {
                                     max_ref = node.z_ref;
                                 }
                             }
-                        }
-                        let z_ref = if staged[m] {
-                            next[m].z_ref
-                        } else {
-                            nodes[m].z_ref
-                        };
-                        if z_ref > max_ref {
-                            max_ref = z_ref;
+                            // the window keeps what the grid now holds
+                            nodes[m] = *node;
                         }
                     }
                     li += len;
@@ -2096,8 +2130,17 @@ impl ContactModel for ScmContact {
                     }
                 }
             }
+            // (the gaps' soil lands outside the window: any window may hold it)
+            let dumped = !o.gap_dump.is_empty();
+            o.proposed = false;
             self.max_ref = max_ref;
             self.counters.committed_nodes += committed;
+            let win = self.objs[k].win;
+            for (b, other) in self.objs.iter_mut().enumerate() {
+                if dumped || b != k && other.win.overlaps(&win) {
+                    other.synced = false;
+                }
+            }
         }
         // erosion every `erosion_interval` (at least every step), over every node an object's
         // window held since the last pass (and the margin): a pass covers each node the
@@ -2139,6 +2182,12 @@ impl ContactModel for ScmContact {
                         &mut self.erosion_scratch,
                         &mut self.flow,
                     );
+                    // the windows keep what the grid now holds
+                    for o in &mut self.objs {
+                        if o.win.overlaps(&region) {
+                            self.erosion_scratch.copy_moved(&o.win, &mut o.nodes);
+                        }
+                    }
                 }
             }
         }

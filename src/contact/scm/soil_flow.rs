@@ -656,6 +656,34 @@ pub struct ErosionScratch {
     /// Per node of the row being swept: has it a pair steeper than tan ψ (1) or not (0);
     /// bytes, so that [`next_marked`] reads eight at a time.
     steep: Vec<u8>,
+    /// The window of the last pass, if the pass wrote its `MOVED` nodes to the grid.
+    wrote: Option<Window>,
+}
+
+impl ErosionScratch {
+    /// Copy what the last pass wrote to the grid into `nodes`, a copy of the grid over `win`:
+    /// the nodes of `win` it moved (the others it left as they were).
+    pub fn copy_moved(&self, win: &Window, nodes: &mut [Node]) {
+        let Some(w) = self.wrote else {
+            return;
+        };
+        let (i0, i1) = (
+            w.i0.max(win.i0),
+            (w.i0 + w.ni as i64).min(win.i0 + win.ni as i64),
+        );
+        let (j0, j1) = (
+            w.j0.max(win.j0),
+            (w.j0 + w.nj as i64).min(win.j0 + win.nj as i64),
+        );
+        for j in j0..j1 {
+            for i in i0..i1 {
+                let q = w.index(i, j);
+                if self.flags[q] & MOVED != 0 {
+                    nodes[win.index(i, j)] = self.nodes[q];
+                }
+            }
+        }
+    }
 }
 
 /// Flag: an object holds the node this step (it takes part in no pair).
@@ -721,7 +749,9 @@ fn erode_with(
         rows,
         cols,
         steep,
+        wrote,
     } = scratch;
+    *wrote = None;
     grid.read_window(win.i0, win.j0, win.ni, win.nj, scratch);
     // the roofs only with an object to hold the soil under (else +∞ everywhere: read as such)
     roofs.clear();
@@ -967,6 +997,7 @@ fn erode_with(
     if moved_total > 0.0 {
         // the nodes a transfer changed (the others are as read)
         grid.write_window_marked(win.i0, win.j0, win.ni, win.nj, scratch, flags, MOVED);
+        *wrote = Some(*win);
     }
 }
 
@@ -1018,10 +1049,12 @@ mod tests {
         };
         let (h, volume) = (0.01, 3.7e-7);
         let mut placed_cases = 0;
-        for n in 0..40 {
+        // (and long ones: hundreds of chunks)
+        for n in (0..40).chain([517, 1100]) {
             let mut border = Border::default();
+            let side = if n < 40 { 30 } else { 120 };
             for _ in 0..n {
-                border.push(0, next(30) as usize, next(30) as usize);
+                border.push(0, next(side) as usize, next(side) as usize);
             }
             border.pad();
             let padded = border.x.len();
@@ -1029,7 +1062,7 @@ mod tests {
                 padded % 8 == 0 && padded >= n && padded < n + 8,
                 "padded {n} to {padded}"
             );
-            let src = (next(30) as f32, next(30) as f32);
+            let src = (next(side) as f32, next(side) as f32);
             // (a border node is never the source)
             if border.x[..n]
                 .iter()
@@ -1038,8 +1071,14 @@ mod tests {
             {
                 continue;
             }
-            let a = next(628) as f64 / 100.0;
-            let dir = [a.cos(), a.sin()];
+            // (and the axes: a zero component)
+            let a = match n % 8 {
+                0 => 0.0,
+                1 => std::f64::consts::FRAC_PI_2,
+                2 => std::f64::consts::PI,
+                _ => next(628) as f64 / 100.0,
+            };
+            let dir = [a.cos(), if n % 8 == 0 { 0.0 } else { a.sin() }];
             let mut portable = vec![0.0; padded];
             let dir32 = [dir[0] as f32, dir[1] as f32];
             let (x, y, mask) = (border.x.clone(), border.y.clone(), border.mask.clone());
@@ -1074,7 +1113,7 @@ mod tests {
             }
         }
         assert!(placed_cases > 30, "only {placed_cases} borders took volume");
-        println!("the spread kernels agreed on 40 borders ({placed_cases} placed volume)");
+        println!("the spread kernels agreed on 42 borders ({placed_cases} placed volume)");
     }
 
     #[test]
