@@ -2040,8 +2040,9 @@ impl ContactModel for ScmContact {
             // nothing else changed them
             let taken = &o.gap_taken[..];
             // node by node in dense order: its new state, then its deposit (nodes are
-            // distinct, so this is the order of two separate passes); max_ref is a maximum
-            // over the same values. By tile segments of each row: what each node of a segment
+            // distinct, so this is the order of two separate passes); max_ref takes each node
+            // written (a node not written holds what was last written there, counted then,
+            // or its pristine z0, below base_max). By tile segments of each row: what each node of a segment
             // takes is found first, then the segment's nodes in the grid once if any takes
             // something (no other tile is touched in between, so the same tiles are allocated
             // in the same order as with a grid look-up per node)
@@ -2072,37 +2073,32 @@ impl ContactModel for ScmContact {
                             | if dep[m] != 0.0 { DEPOSIT } else { 0 };
                         any |= takes[m];
                     }
-                    let mut seg = (any != 0).then(|| self.grid.segment_mut(i, j, len));
+                    if any == 0 {
+                        li += len;
+                        continue;
+                    }
+                    let grid_nodes = self.grid.segment_mut(i, j, len);
                     for m in 0..len {
                         let t = takes[m];
-                        let z_ref = if staged[m] {
-                            next[m].z_ref
-                        } else {
-                            nodes[m].z_ref
-                        };
-                        if z_ref > max_ref {
-                            max_ref = z_ref;
+                        if t == 0 {
+                            continue;
                         }
-                        if let Some(grid_nodes) = seg.as_deref_mut()
-                            && t != 0
-                        {
-                            let node = &mut grid_nodes[m];
-                            if t & CHANGED != 0 {
-                                *node = if staged[m] { next[m] } else { nodes[m] };
-                                committed += 1;
-                            }
-                            if t & DEPOSIT != 0 {
-                                node.z_ref += dep[m];
-                                if opts.loose_deposits {
-                                    node.loose += dep[m];
-                                }
-                                if node.z_ref > max_ref {
-                                    max_ref = node.z_ref;
-                                }
-                            }
-                            // the window keeps what the grid now holds
-                            nodes[m] = *node;
+                        let node = &mut grid_nodes[m];
+                        if t & CHANGED != 0 {
+                            *node = if staged[m] { next[m] } else { nodes[m] };
+                            committed += 1;
                         }
+                        if t & DEPOSIT != 0 {
+                            node.z_ref += dep[m];
+                            if opts.loose_deposits {
+                                node.loose += dep[m];
+                            }
+                        }
+                        if node.z_ref > max_ref {
+                            max_ref = node.z_ref;
+                        }
+                        // the window keeps what the grid now holds
+                        nodes[m] = *node;
                     }
                     li += len;
                 }
@@ -2182,6 +2178,7 @@ impl ContactModel for ScmContact {
                         &mut self.erosion_scratch,
                         &mut self.flow,
                     );
+                    self.max_ref = self.max_ref.max(self.erosion_scratch.highest_moved());
                     // the windows keep what the grid now holds
                     for o in &mut self.objs {
                         if o.win.overlaps(&region) {

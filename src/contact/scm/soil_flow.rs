@@ -448,7 +448,8 @@ fn displace_with(
             let dv = dzp * h * h;
             displaced += dv;
             let vh2 = v[0] * v[0] + v[1] * v[1];
-            if !flow_on || v2.sqrt() < V_MIN || vh2 <= 0.0 {
+            // (|v| < V_MIN compared as squares: no square root per node)
+            if !flow_on || v2 < V_MIN * V_MIN || vh2 <= 0.0 {
                 compacted += dv;
             } else {
                 let dvh = dv * vh2 / v2;
@@ -661,6 +662,18 @@ pub struct ErosionScratch {
 }
 
 impl ErosionScratch {
+    /// The highest z_ref the last pass wrote (−∞: it wrote nothing).
+    pub fn highest_moved(&self) -> f64 {
+        let Some(w) = self.wrote else {
+            return f64::NEG_INFINITY;
+        };
+        self.nodes[..w.len()]
+            .iter()
+            .zip(&self.flags)
+            .filter(|(_, f)| **f & MOVED != 0)
+            .fold(f64::NEG_INFINITY, |m, (n, _)| m.max(n.z_ref))
+    }
+
     /// Copy what the last pass wrote to the grid into `nodes`, a copy of the grid over `win`:
     /// the nodes of `win` it moved (the others it left as they were).
     pub fn copy_moved(&self, win: &Window, nodes: &mut [Node]) {
