@@ -1746,7 +1746,9 @@ impl ScmContact {
                     janosi: 0.0,
                 });
             }
-            for c in o.shear.chunks_mut(4) {
+            // (whole fours apart from the remainder, so that the four lanes vectorise; a
+            // lane's bits do not depend on the others)
+            let janosi = |c: &mut [NodeShear]| {
                 let mut a = [0.0; 4];
                 for (a, ns) in a.iter_mut().zip(c.iter()) {
                     *a = ns.j_at_abs / shear_law.k;
@@ -1754,7 +1756,12 @@ impl ScmContact {
                 for (ns, f) in c.iter_mut().zip(powf::one_minus_exp_neg4(a)) {
                     ns.janosi = f;
                 }
+            };
+            let mut quads = o.shear.chunks_exact_mut(4);
+            for c in &mut quads {
+                janosi(c);
             }
+            janosi(quads.into_remainder());
             for (&(q, i, j), ns) in o.cnodes.iter().zip(&o.shear) {
                 let l = o.label[q];
                 let node = o.nodes[q];

@@ -3,8 +3,8 @@
 //! gives the same bits. The SCM needs z^n at every contact node every step (Bekker's
 //! p = k z^n), and the libm `pow` was 5 % of the single-wheel step.
 //!
-//! The scheme (two tables of 128 hi/lo pairs, 4 KiB, computed at 200 bits with mpmath and
-//! checked against libm and against themselves by the tests):
+//! The scheme (two tables of 128 hi/lo pairs, 4 KiB, computed at 200 bits with mpmath by
+//! `tools/powf_tables.py`, and checked against libm and against themselves by the tests):
 //! - ln z: z = m 2^e with m in [1, 2); the top 7 bits of m pick c = 1 + (i + ½)/128, and
 //!   ln z = e ln 2 + ln c + 2 atanh(s), s = (m − c)/(m + c), |s| ≤ 2^−9, whose series to s⁵
 //!   leaves below 4e-20. ln 2 and ln c are each a multiple of 2^−32 plus a small rest, so the
