@@ -21,8 +21,9 @@
 //! (an atanh series to s²³, a Taylor series to r¹³), two divisions and a floor. Measured on
 //! the single-wheel benchmark (1.5 s, callgrind): 1.605 G → 1.592 G instructions in all. The
 //! Janosi factor gains it all: its loop over the contact nodes ran 237 instructions per four
-//! nodes and runs 171 (the force loop's last chunk of nodes may be short, and the compiler
-//! computes the four lanes one by one there). z^n, four lanes in AVX2 registers, gains
+//! nodes and runs 171 (computed lane by lane then, as its call site's last chunk of nodes
+//! could be short); the call site now takes whole fours apart from the remainder, so its
+//! lanes vectorise too (a further 1.583 G → 1.577 G). z^n, four lanes in AVX2 registers, gains
 //! nothing (221 → 224 per four nodes): the compiler loads the table rows lane by lane (no
 //! gather instruction) and shuffles them into place, which costs what the shorter series
 //! save, and n ln z in two parts adds a few operations.
