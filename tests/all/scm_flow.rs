@@ -120,7 +120,9 @@ fn a_soil_contact_step_allocates_nothing_after_warm_up() {
 /// when the window moves or another write (erosion, a gap's soil laid behind) touched it:
 /// after every step the kept windows equal the grid. A grousered wheel on a grid that
 /// resolves its grousers, so that full gaps take soil in the evaluation (written back at the
-/// commit), with soil flow, erosion and loose deposits on.
+/// commit) and lay it behind, with soil flow, erosion and loose deposits on. (One wheel: the
+/// soil laid behind lands outside its own window; the windows of other wheels it may land in
+/// are read again whenever any gap lays soil.)
 #[test]
 fn the_soil_windows_kept_between_steps_equal_the_grid() {
     let design = Design::load(&repo_path("designs/single-wheel/single-wheel.toml"))
@@ -141,31 +143,35 @@ fn the_soil_windows_kept_between_steps_equal_the_grid() {
         ..SimOptions::default()
     };
     let mut sim = Simulation::new(&model, &sc, options).unwrap();
-    let mut worst = 0;
-    for step in 0..4000 {
+    for step in 0..8000 {
         sim.step().expect("step");
         let off = sim.scm().unwrap().kept_windows_off_the_grid();
         assert_eq!(
             off, 0,
             "step {step}: {off} kept window nodes differ from the grid"
         );
-        worst = worst.max(off);
     }
     let scm = sim.scm().unwrap();
     eprintln!(
-        "4000 steps: {} full-gap node-steps, {} erosion passes, {:.3e} m³ taken by gaps, \
-         kept windows always equal to the grid",
-        scm.counters.full_gap_nodes, scm.flow.erosion_passes, scm.counters.gap_taken_m3
+        "8000 steps: {} full-gap node-steps, {:.3e} m³ taken by gaps and {:.3e} m³ laid \
+         behind, {} erosion passes; the kept windows always equal the grid",
+        scm.counters.full_gap_nodes,
+        scm.counters.gap_taken_m3,
+        scm.counters.gap_laid_m3,
+        scm.flow.erosion_passes
     );
     assert!(
         scm.counters.full_gap_nodes > 0,
         "no gap filled: the case tests too little"
     );
     assert!(
+        scm.counters.gap_laid_m3 > 0.0,
+        "no gap laid its soil behind"
+    );
+    assert!(
         scm.flow.erosion_passes > 0 && scm.flow.eroded > 0.0,
         "no erosion moved soil"
     );
-    assert_eq!(worst, 0);
 }
 
 /// Step a simulation to its end.

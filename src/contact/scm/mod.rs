@@ -2049,10 +2049,10 @@ impl ContactModel for ScmContact {
             // node by node in dense order: its new state, then its deposit (nodes are
             // distinct, so this is the order of two separate passes); max_ref takes each node
             // written (a node not written holds what was last written there, counted then,
-            // or its pristine z0, below base_max). By tile segments of each row: what each node of a segment
-            // takes is found first, then the segment's nodes in the grid once if any takes
-            // something (no other tile is touched in between, so the same tiles are allocated
-            // in the same order as with a grid look-up per node)
+            // or its pristine z0, below base_max). By tile segments of each row: what each
+            // node of a segment takes is found first, then the segment's nodes in the grid once
+            // if any takes something (no other tile is touched in between, so the same tiles
+            // are allocated in the same order as with a grid look-up per node)
             const CHANGED: u8 = 1;
             const DEPOSIT: u8 = 2;
             let (ni, i0, j0) = (o.win.ni, o.win.i0, o.win.j0);
