@@ -64,6 +64,27 @@ fn single_wheel_with_lateral_slide() -> Model {
     model
 }
 
+/// The SCM benchmark scene's wheel (the single-wheel bed at b = 0.2 m) with `key` set too.
+fn benchmark_wheel(key: Option<(&str, toml::Value)>) -> Model {
+    let mut design = Design::load(&repo_path("designs/single-wheel/single-wheel.toml"))
+        .unwrap()
+        .with_key("wheel.width", toml::Value::Float(0.2))
+        .unwrap();
+    if let Some((key, value)) = key {
+        design = design.with_key(key, value).unwrap();
+    }
+    Model::compile(&design).unwrap()
+}
+
+/// A simulation that records no time series (stepping allocates nothing for it).
+fn unrecorded<'a>(model: &'a Model, sc: &'a Scene) -> Simulation<'a> {
+    let options = SimOptions {
+        record_series: false,
+        ..SimOptions::default()
+    };
+    Simulation::new(model, sc, options).unwrap()
+}
+
 fn scene(text: &str) -> Scene {
     Scene::from_text(Path::new("inline-scene.toml"), text).unwrap()
 }
@@ -78,19 +99,9 @@ fn a_soil_contact_step_allocates_nothing_after_warm_up() {
         allocations_on_this_thread as allocations_so_far, assert_the_allocation_counter_counts,
     };
     assert_the_allocation_counter_counts();
-    let model = Model::compile(
-        &Design::load(&repo_path("designs/single-wheel/single-wheel.toml"))
-            .unwrap()
-            .with_key("wheel.width", toml::Value::Float(0.2))
-            .unwrap(),
-    )
-    .unwrap();
+    let model = benchmark_wheel(None);
     let sc = Scene::load(&repo_path("objectives/scenes/scm-benchmark.toml")).unwrap();
-    let options = SimOptions {
-        record_series: false,
-        ..SimOptions::default()
-    };
-    let mut sim = Simulation::new(&model, &sc, options).unwrap();
+    let mut sim = unrecorded(&model, &sc);
     for _ in 0..3000 {
         sim.step().expect("warm-up step");
     }
@@ -125,24 +136,16 @@ fn a_soil_contact_step_allocates_nothing_after_warm_up() {
 /// are read again whenever any gap lays soil.)
 #[test]
 fn the_soil_windows_kept_between_steps_equal_the_grid() {
-    let design = Design::load(&repo_path("designs/single-wheel/single-wheel.toml"))
-        .unwrap()
-        .with_key("wheel.width", toml::Value::Float(0.2))
-        .unwrap();
     let grousers: toml::Value =
         toml::from_str::<toml::Table>("g = { count = 12, height = 0.015, thickness = 0.012 }")
             .unwrap()["g"]
             .clone();
-    let model = Model::compile(&design.with_key("wheel.grousers", grousers).unwrap()).unwrap();
+    let model = benchmark_wheel(Some(("wheel.grousers", grousers)));
     let sc = Scene::load(&repo_path("objectives/scenes/scm-benchmark.toml"))
         .unwrap()
         .with_key("rig.slip", toml::Value::Float(0.5))
         .unwrap();
-    let options = SimOptions {
-        record_series: false,
-        ..SimOptions::default()
-    };
-    let mut sim = Simulation::new(&model, &sc, options).unwrap();
+    let mut sim = unrecorded(&model, &sc);
     for step in 0..8000 {
         sim.step().expect("step");
         let off = sim.scm().unwrap().kept_windows_off_the_grid();
