@@ -107,6 +107,10 @@ pub struct ScmCounters {
     pub rim_sweeps: u64,
     pub rim_solves: u64,
     pub rim_capped: u64,
+    /// Segment equilibria solved by segmented flexible rims, and the soil force evaluations
+    /// they took.
+    pub segment_solves: u64,
+    pub segment_evaluations: u64,
     /// Node-steps whose rim gap was full of carried soil (pressed at the tip cylinder), the
     /// soil the gaps took in and laid down (m³).
     pub full_gap_nodes: u64,
@@ -645,7 +649,9 @@ fn flex_soil(
             }
         }
         let live = &mut o.flex_live;
+        let mut evaluations = 0;
         let force = |d: f64| {
+            evaluations += 1;
             let mut f = 0.0;
             for e in live.iter_mut() {
                 let [cos, v_n, top, z_p, sigma_y, loose, loose_sink, ..] = *e;
@@ -661,6 +667,8 @@ fn flex_soil(
         };
         let prev = o.flex_delta[seg as usize];
         let (d, _) = flex.solve_segment(prev, dt, force);
+        counters.segment_solves += 1;
+        counters.segment_evaluations += evaluations;
         o.flex_delta[seg as usize] = d;
         o.flex_touched[seg as usize] = true;
         a = b;
@@ -740,11 +748,7 @@ fn rim_node_stress(soil: &RimSoil, zi: f64, node: [f64; 4], v_n: f64, power: &mu
     } = *soil;
     let [z_p, sigma_y, loose, loose_sink] = node;
     if loose > 0.0 {
-        let zn = if n_exp == 1.0 { zi } else { zi.powf(n_exp) };
-        return law
-            .stress_loose(zi, zn, z_p, sigma_y, loose, loose_sink, k_bekker, v_n)
-            .stress
-            .sigma;
+        return law.loose_sigma(zi, n_exp, z_p, sigma_y, loose, loose_sink, k_bekker, v_n);
     }
     if n_exp == 1.0 {
         return law.stress_with(zi, zi, z_p, sigma_y, k_bekker, v_n).sigma;
@@ -759,7 +763,7 @@ fn rim_node_stress(soil: &RimSoil, zi: f64, node: [f64; 4], v_n: f64, power: &mu
     match law.elastic_below(zi, z_p, v_n, p_lower) {
         Some(sigma) => sigma,
         None => {
-            let zn = zi.powf(n_exp);
+            let zn = powf::powf1(zi, n_exp);
             power.copy_from_slice(&[zi, zn, n_exp * zn / zi]);
             law.stress_with(zi, zn, z_p, sigma_y, k_bekker, v_n).sigma
         }
@@ -2238,6 +2242,10 @@ impl ContactModel for ScmContact {
                 c.rim_sweeps as f64 / c.rim_solves.max(1) as f64,
             ),
             ("scm.continuous_rim.capped".into(), c.rim_capped as f64),
+            (
+                "scm.segmented_rim.evaluations_per_solve".into(),
+                c.segment_evaluations as f64 / c.segment_solves.max(1) as f64,
+            ),
             ("scm.full_gap_nodes".into(), c.full_gap_nodes as f64),
             ("scm.gap.taken_m3".into(), c.gap_taken_m3),
             ("scm.gap.laid_m3".into(), c.gap_laid_m3),

@@ -1,7 +1,10 @@
 //! z^n for many positive z and one n, four at a time: exp(n ln z) in plain IEEE arithmetic
 //! with two small tables (no fused multiply–add, no libm), so every CPU and every lane width
 //! gives the same bits. The SCM needs z^n at every contact node every step (Bekker's
-//! p = k z^n), and the libm `pow` was 5 % of the single-wheel step.
+//! p = k z^n), and the libm `pow` was 5 % of the single-wheel step. [`powf1`] also takes
+//! every other power of the pressure law (a loose layer's, its work's, a flexible rim's trial
+//! stresses) and of the γ field (its kernel and sharpening): libm's `pow` was 9 % of the
+//! exomars drawbar step's instructions, most of it in the rim solve.
 //!
 //! The scheme (two tables of 128 hi/lo pairs, 4 KiB, computed at 200 bits with mpmath by
 //! `tools/powf_tables.py`, and checked against libm and against themselves by the tests):
@@ -34,10 +37,11 @@
 //! one give the same bits (tested).
 //!
 //! Accuracy: within 2.5e-16 (1 + |n ln z|) relative of `f64::powf` (tested over z in
-//! [1e-9, 10] and n in [0.3, 2.5]); in fact nearly always correctly rounded. Of the test's
-//! 67 720 cases 188 differ from libm, each by one ulp, and in 37 of them ours is the correctly
-//! rounded one (mpmath); the table-free version differed in 52 671, by up to 35 ulp. The
-//! test's worst figure, 0.85 of the bound, is one of libm's (1.0844060068984134^0.3). The
+//! [1e-9, 1e5] and 21 exponents from −5 to 11, 199 080 cases, worst 0.88 of the bound); in
+//! fact nearly always correctly rounded. Of the first test's 67 720 cases (z in [1e-9, 10], n
+//! in [0.3, 2.5]) 188 differed from libm, each by one ulp, and in 37 of them ours is the
+//! correctly rounded one (mpmath); the table-free version differed in 52 671, by up to 35 ulp.
+//! That test's worst figure, 0.85 of the bound, is one of libm's (1.0844060068984134^0.3). The
 //! soil's own parameters are known to a few per cent. Lanes outside the fast path's range (z
 //! not a positive normal number, or |n ln z| ≥ 700) take `f64::powf`.
 
@@ -492,11 +496,18 @@ mod tests {
     fn four_lanes_and_one_agree_with_libm_pow_to_a_few_ulp_per_unit_of_exponent() {
         let mut worst: f64 = 0.0;
         let mut cases = 0;
-        for &n in &[0.3, 0.5, 0.8, 1.0, 1.1, 1.11, 1.3, 1.7, 2.0, 2.5] {
-            // z over nine decades, log-spaced with an irrational step (no lattice of powers
-            // of two), four at a time
+        // Bekker's n (0.3–2.5), n + 1 and 1/n (the loose layer's work), the γ field's
+        // sharpening q (1–11) and its kernel's exponent −f (−5 to 0)
+        let exponents = [
+            0.3, 0.5, 0.8, 1.0, 1.1, 1.11, 1.3, 1.7, 2.0, 2.5, 3.3, 3.5, 5.0, 11.0, 0.0, -0.0,
+            -0.01, -0.5, -1.0, -2.2, -5.0,
+        ];
+        for &n in &exponents {
+            // z over fourteen decades (the γ kernel takes squared node distances up to about
+            // 1e5), log-spaced with an irrational step (no lattice of powers of two), four at
+            // a time
             let mut z = 1e-9_f64;
-            while z < 10.0 {
+            while z < 1e5 {
                 let zs = [z, z * 1.000_1, z * 1.37, z * 2.0];
                 let got = powf4(zs, n);
                 for l in 0..4 {

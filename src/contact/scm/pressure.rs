@@ -26,6 +26,7 @@
 //! is measured in the tests.
 
 use super::patch::Patch;
+use super::powf::powf1;
 use super::raster::Window;
 
 /// Most blocks in the γ kernel sum (cost ∝ blocks²).
@@ -139,13 +140,13 @@ pub fn gamma_patch(
                 s.table[oi * tw + oj]
             } else {
                 let (dx, dy) = ((oi * b) as f64, (oj * b) as f64);
-                (-f * (dx * dx + dy * dy + ell_n2).ln()).exp()
+                powf1(dx * dx + dy * dy + ell_n2, -f)
             };
         }
     }
     // a block's own nodes, seen from one of them: mean squared spacing of a b × b square,
     // (b² − 1)/6 per axis, one node excluded (j ≠ i)
-    let self_kernel = (((b * b) as f64 - 1.0) / 3.0 + ell_n2).powf(-f);
+    let self_kernel = powf1(((b * b) as f64 - 1.0) / 3.0 + ell_n2, -f);
     s.r.clear();
     s.r.resize(nb, 0.0);
     let mut sum = 0.0;
@@ -213,7 +214,7 @@ pub fn gamma_patch(
                 if l == p {
                     let k = lj * ni + li;
                     let c = s.r[lj * bi + li] / r_max;
-                    let v = if q == 1.0 { c } else { c.powf(q) };
+                    let v = if q == 1.0 { c } else { powf1(c, q) };
                     gamma[k] = v;
                     sum += v;
                 }
@@ -256,7 +257,7 @@ pub fn gamma_patch(
             let val = (1.0 - fv) * ((1.0 - fu) * rv(u0, v0) + fu * rv(u1, v0))
                 + fv * ((1.0 - fu) * rv(u0, v1) + fu * rv(u1, v1));
             let c = val / r_max;
-            let g = if q == 1.0 { c } else { c.max(0.0).powf(q) };
+            let g = if q == 1.0 { c } else { powf1(c.max(0.0), q) };
             gamma[k] = g;
             sum += g;
         }
@@ -309,11 +310,19 @@ pub struct NodeStress {
     pub yielded: bool,
 }
 
+/// The part of the loose-layer law that holds at a node (see [`PressureLaw::stress_loose`]).
+enum LooseCase {
+    Own,
+    Layer { pen: f64, sink: f64, p: f64 },
+    Joined,
+    Through { zb: f64 },
+}
+
 impl PressureLaw {
     /// Stress at sinkage `z` (z_ref − z_object) with plastic sinkage `z_p`, Bekker stiffness
     /// γ k (Pa/m^n), and `v_n` the object's velocity along the base normal (up positive).
     pub fn stress(&self, z: f64, z_p: f64, sigma_y: f64, gk: f64, v_n: f64) -> NodeStress {
-        self.stress_with(z, z.max(0.0).powf(self.n), z_p, sigma_y, gk, v_n)
+        self.stress_with(z, powf1(z.max(0.0), self.n), z_p, sigma_y, gk, v_n)
     }
 
     /// The stress at a node whose top `loose` metres are loose soil (deposited or eroded onto
@@ -346,53 +355,109 @@ impl PressureLaw {
         gk: f64,
         v_n: f64,
     ) -> LooseStress {
-        let pen = z - z_p;
-        // out of contact, or no loose layer: the node's own law
-        if pen <= 0.0 || loose <= 0.0 {
-            return LooseStress {
+        match self.loose_case(z, z_p, sigma_y, loose, loose_sink, gk) {
+            LooseCase::Own => LooseStress {
                 stress: self.stress_with(z, z_pow_n, z_p, sigma_y, gk, v_n),
                 loose,
                 loose_sink,
                 pressed: 0.0,
                 work: 0.0,
-            };
-        }
-        if pen < loose {
-            let sink = loose_sink + pen;
-            let p = (gk * sink.powf(self.n)).max(0.0);
-            if p < sigma_y {
-                return LooseStress {
-                    stress: NodeStress {
-                        sigma: p,
-                        z_p,
-                        sigma_y,
-                        yielded: true,
-                    },
-                    loose: loose - pen,
-                    loose_sink: sink,
-                    pressed: pen,
-                    work: self.loose_work(gk, loose_sink, pen, sigma_y),
-                };
-            }
+            },
+            LooseCase::Layer { pen, sink, p } => LooseStress {
+                stress: NodeStress {
+                    sigma: p,
+                    z_p,
+                    sigma_y,
+                    yielded: true,
+                },
+                loose: loose - pen,
+                loose_sink: sink,
+                pressed: pen,
+                work: self.loose_work(gk, loose_sink, pen, sigma_y),
+            },
             // as strong as the soil below: the rest of the layer is part of it
-            return LooseStress {
+            LooseCase::Joined => LooseStress {
                 stress: self.stress_with(z, z_pow_n, z_p, sigma_y, gk, v_n),
                 loose: 0.0,
                 loose_sink: 0.0,
                 pressed: 0.0,
                 work: 0.0,
+            },
+            // pressed through: the soil below, its surface `loose` lower, meets the rest. The
+            // layer was crushed under its own law, not under the stress of the soil below (a
+            // rim edge that first covers a berm node already lies centimetres below its top)
+            LooseCase::Through { zb } => LooseStress {
+                stress: self.stress_with(zb, powf1(zb.max(0.0), self.n), z_p, sigma_y, gk, v_n),
+                loose: 0.0,
+                loose_sink: 0.0,
+                pressed: loose,
+                work: self.loose_work(gk, loose_sink, loose, sigma_y),
+            },
+        }
+    }
+
+    /// Which part of [`PressureLaw::stress_loose`] holds at sinkage `z`: the node's own law
+    /// (out of contact, or no layer), the layer pressed `pen` to its sinkage `sink` at its
+    /// own pressure `p` (below σ_y), the layer joined to the soil below (its pressure reached
+    /// σ_y), or the layer pressed through (the soil below at sinkage `zb`).
+    #[inline]
+    fn loose_case(
+        &self,
+        z: f64,
+        z_p: f64,
+        sigma_y: f64,
+        loose: f64,
+        loose_sink: f64,
+        gk: f64,
+    ) -> LooseCase {
+        let pen = z - z_p;
+        if pen <= 0.0 || loose <= 0.0 {
+            return LooseCase::Own;
+        }
+        if pen < loose {
+            let sink = loose_sink + pen;
+            let p = (gk * powf1(sink, self.n)).max(0.0);
+            return if p < sigma_y {
+                LooseCase::Layer { pen, sink, p }
+            } else {
+                LooseCase::Joined
             };
         }
-        // pressed through: the soil below, its surface `loose` lower, meets the rest. The
-        // layer was crushed under its own law, not under the stress of the soil below (a rim
-        // edge that first covers a berm node already lies centimetres below its top)
-        let zb = z - loose;
-        LooseStress {
-            stress: self.stress_with(zb, zb.max(0.0).powf(self.n), z_p, sigma_y, gk, v_n),
-            loose: 0.0,
-            loose_sink: 0.0,
-            pressed: loose,
-            work: self.loose_work(gk, loose_sink, loose, sigma_y),
+        LooseCase::Through { zb: z - loose }
+    }
+
+    /// The normal stress of [`PressureLaw::stress_loose`] alone, bit for bit, with
+    /// `z_pow_n` = z^`n_z` (z itself for n_z = 1) taken only where that stress needs it: a
+    /// flexible rim's solver evaluates a node's stress at several trial deflections and
+    /// needs neither the layer's work nor the proposed state, whose powers were most of its
+    /// cost (five powers a node where one does here).
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub fn loose_sigma(
+        &self,
+        z: f64,
+        n_z: f64,
+        z_p: f64,
+        sigma_y: f64,
+        loose: f64,
+        loose_sink: f64,
+        gk: f64,
+        v_n: f64,
+    ) -> f64 {
+        // (z ≤ z_p: no stress, whatever the layer, and no power needed to say so)
+        if z <= z_p {
+            return 0.0;
+        }
+        match self.loose_case(z, z_p, sigma_y, loose, loose_sink, gk) {
+            LooseCase::Own | LooseCase::Joined => {
+                let zn = if n_z == 1.0 { z } else { powf1(z, n_z) };
+                self.stress_with(z, zn, z_p, sigma_y, gk, v_n).sigma
+            }
+            LooseCase::Layer { p, .. } => p,
+            LooseCase::Through { zb } => {
+                self.stress_with(zb, powf1(zb.max(0.0), self.n), z_p, sigma_y, gk, v_n)
+                    .sigma
+            }
         }
     }
 
@@ -407,8 +472,8 @@ impl PressureLaw {
         let n1 = self.n + 1.0;
         let (a, b) = (sink.max(0.0), sink.max(0.0) + t);
         // u*: where the layer's pressure reaches σ_y
-        let u_cap = (sigma_y / gk).powf(1.0 / self.n).clamp(a, b);
-        gk / n1 * (u_cap.powf(n1) - a.powf(n1)) + sigma_y * (b - u_cap)
+        let u_cap = powf1(sigma_y / gk, 1.0 / self.n).clamp(a, b);
+        gk / n1 * (powf1(u_cap, n1) - powf1(a, n1)) + sigma_y * (b - u_cap)
     }
 
     /// The stress of a node known to be elastic, without z^n: `Some(σ_e + d_s max(0, −v_n))`
@@ -575,5 +640,55 @@ mod tests {
             "capped: {} J/m² against {expect}",
             capped.work
         );
+    }
+
+    #[test]
+    fn the_loose_sigma_alone_is_the_stress_of_the_whole_law_bit_for_bit() {
+        // every branch: out of contact, no layer, pressed into the layer (below and above
+        // the yield pressure of the soil beneath), pressed through; elastic and yielding
+        // soil below; slip-sinkage's n_z ≠ n and n_z = 1; a rim moving down and up
+        let (z_p0, sigma_y0, _) = rut();
+        let mut cases = 0;
+        for law in [
+            LAW,
+            PressureLaw {
+                damping: 2e4,
+                ..LAW
+            },
+        ] {
+            for n_z in [1.0, LAW.n, 1.35] {
+                for (z_p, sigma_y) in [(0.0, 0.0), (z_p0, sigma_y0), (z_p0, 0.3 * sigma_y0)] {
+                    for loose in [0.0, 0.001, 0.005] {
+                        for loose_sink in [0.0, 0.0015] {
+                            for k in 0..=60 {
+                                let z = z_p - 0.002 + 0.0002 * k as f64;
+                                for v_n in [-0.05, 0.0, 0.05] {
+                                    // (as the rim's caller took it: NaN below 0, unread)
+                                    let zn = if n_z == 1.0 { z } else { powf1(z, n_z) };
+                                    let whole = law
+                                        .stress_loose(
+                                            z, zn, z_p, sigma_y, loose, loose_sink, GK, v_n,
+                                        )
+                                        .stress
+                                        .sigma;
+                                    let alone = law.loose_sigma(
+                                        z, n_z, z_p, sigma_y, loose, loose_sink, GK, v_n,
+                                    );
+                                    assert_eq!(
+                                        alone.to_bits(),
+                                        whole.to_bits(),
+                                        "z {z}, n_z {n_z}, z_p {z_p}, σ_y {sigma_y}, loose \
+                                         {loose}, sink {loose_sink}, v_n {v_n}: {alone} \
+                                         against {whole}"
+                                    );
+                                    cases += 1;
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        assert_eq!(cases, 2 * 3 * 3 * 3 * 2 * 61 * 3);
     }
 }
