@@ -442,15 +442,23 @@ fn hump_ahead(sim: &Simulation, model: &Model) -> f64 {
 
 /// Bulldozing (issue 5): a towed wheel and a driven one (s = 0.2) push a hump ahead of their
 /// footprint, and the soil above z0 is the deposited volume less the loose soil pressed out
-/// again. The towed wheel's rolling resistance with the flow on stays within a few per cent
-/// of its resistance without, and the sign of the change is not robust, so "flow on exceeds
-/// flow off" is not asserted. Measured: here (62 N in all) 4.863 → 4.848 N (−0.3 %); over an
+/// again. The towed wheel rides on what it pushed ahead: it sinks less below z0 with the flow
+/// on, and its rolling resistance stays within 1 % of the resistance without, so "flow on
+/// exceeds flow off" is not asserted. That is the Winkler soil's answer, not noise: the
+/// Bekker pressure at a node is γ k z^n of the sinkage below its own surface, so soil laid
+/// ahead of the wheel pre-loads nothing, the wheel carries its load at the same sinkage below
+/// the raised surface, and the compaction work per metre, b ∫ γ k z^n dz, the towed wheel's
+/// resistance, is the same. Measured: here (62 N in all) 4.863 → 4.848 N (−0.3 %); over an
 /// 18 s window under 200 N in all 23.562 → 23.561 N (−0.006 %, 0.2 standard errors), under a
-/// 200 N dead load (211 N in all) 24.953 → 24.991 N (+0.15 %, 4 standard errors).
+/// 200 N dead load (211 N in all) 24.953 → 24.991 N (+0.15 %, 4 standard errors); on the
+/// benchmark scene's wheel (r 0.25 m, b 0.2 m, lunar-nominal at Earth gravity, 12 s) 22.914 →
+/// 22.933 N (+0.08 %) at 150 N with the sinkage 16.88 → 15.91 mm, and 64.506 → 64.590 N
+/// (+0.13 %) at 400 N with 28.41 → 25.93 mm.
 #[test]
-fn a_towed_wheel_bulldozes_a_hump_that_raises_its_rolling_resistance() {
+fn a_towed_wheel_bulldozes_a_hump_and_rides_on_it_at_the_same_rolling_resistance() {
     let model = single_wheel();
     let mut resistance = [0.0; 2];
+    let mut sinkage = [0.0; 2];
     for (k, (rig, flow)) in [
         ("towed = true", false),
         ("towed = true", true),
@@ -484,20 +492,30 @@ fn a_towed_wheel_bulldozes_a_hump_that_raises_its_rolling_resistance() {
             );
         }
         if k < 2 {
-            resistance[k] = -mean(&sim.finish(), "drawbar_pull_n");
+            let out = sim.finish();
+            resistance[k] = -mean(&out, "drawbar_pull_n");
+            sinkage[k] = mean(&out, "sinkage_m.wheel");
         }
     }
     eprintln!(
-        "motion resistance flow off {:.3} N, on {:.3} N",
-        resistance[0], resistance[1]
+        "motion resistance flow off {:.3} N, on {:.3} N; sinkage below z0 {:.2} mm, {:.2} mm",
+        resistance[0],
+        resistance[1],
+        sinkage[0] * 1e3,
+        sinkage[1] * 1e3
     );
     // The SCM is a Winkler model: the soil it pushes ahead is overrun and compacted again,
-    // which raises the track rather than pushing back, so the resistance with flow stays
-    // within a few per cent of the resistance without (measured and printed; the passive
-    // earth pressure of a bulldozed wedge is not in the model).
+    // which raises the track rather than pushing back (the passive earth pressure of a
+    // bulldozed wedge is not in the model)
     assert!(
-        (resistance[1] - resistance[0]).abs() <= 0.05 * resistance[0],
-        "flow changed the rolling resistance by more than 5 %: {:.4} → {:.4} N",
+        sinkage[1] < sinkage[0],
+        "with the flow on the wheel sank {:.3} mm below z0, not less than {:.3} mm with it off",
+        sinkage[1] * 1e3,
+        sinkage[0] * 1e3
+    );
+    assert!(
+        (resistance[1] - resistance[0]).abs() <= 0.01 * resistance[0],
+        "flow changed the rolling resistance by more than 1 %: {:.4} → {:.4} N",
         resistance[0],
         resistance[1]
     );
