@@ -1,6 +1,8 @@
-//! `regolith drawbar DESIGN --soil NAME --slip 0:0.9:0.1 [--json] [--out DIR]`: the drawbar
-//! pull of the whole rover against slip on the tether rig (objectives/scenes/drawbar-mss-d.toml
-//! unless `--scene`), one run per slip, in parallel (rayon), with a progress bar.
+//! `regolith drawbar DESIGN --soil NAME --slip 0:0.9:0.1 [--repeat N] [--json] [--out DIR]`:
+//! the drawbar pull of the whole rover against slip on the tether rig
+//! (objectives/scenes/drawbar-mss-d.toml unless `--scene`), one run per slip (N with
+//! `--repeat`, the rig's speed moved by k × 0.025 % in run k, DP their mean ± the standard
+//! error from their spread), in parallel (rayon), with a progress bar.
 //!
 //! Outputs (`--out`): drawbar.csv and drawbar.json (the curve), drawbar_pull.svg (DP/W ± its
 //! standard error against slip, mean sinkage on the right axis), sinkage_vs_slip.svg (per
@@ -28,6 +30,12 @@ pub struct Args {
     /// Slips to run: start:stop:step (inclusive) or a comma-separated list.
     #[arg(long, default_value = "0:0.9:0.1")]
     pub slip: String,
+    /// Runs per slip (1–20). With N > 1 each slip runs N times, the rig's speed moved by
+    /// k × 0.025 % in run k, and DP is their mean, ± the standard error of that mean from
+    /// the runs' spread (also printed: the runs' standard deviation). A whole rover can
+    /// settle into one vibration state or another, which one run's ± cannot show.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=20))]
+    pub repeat: u32,
 }
 
 pub fn run(args: &Args) -> Result<(), Error> {
@@ -52,10 +60,31 @@ pub fn run(args: &Args) -> Result<(), Error> {
         prepare_output_dir(dir)?;
     }
     let model = Model::compile(&design)?;
+    let repeat = args.repeat as usize;
+    // run k of a slip: the rig's speeds moved by k steps (the tether's and the wheel's cap
+    // where the scene sets a tether speed, so that a capped wheel moves too; else the wheel's)
+    let rig = &scene.rig;
+    let speeds: Vec<(&str, f64)> = match rig.tether_speed {
+        Some(v) => vec![
+            ("rig.tether_speed", v),
+            ("rig.max_wheel_speed", rig.max_wheel_speed),
+        ],
+        None => vec![("rig.speed", rig.speed)],
+    };
     let scenes = slips
         .iter()
-        .map(|s| scene.with_key("rig.slip", toml::Value::Float(*s)))
-        .collect::<Result<Vec<_>, _>>()?;
+        .flat_map(|s| (0..repeat).map(move |k| (*s, k)))
+        .map(|(s, k)| {
+            let mut sc = scene.with_key("rig.slip", toml::Value::Float(s))?;
+            if k > 0 {
+                let f = 1.0 + k as f64 * report::REPEAT_SPEED_STEP;
+                for &(key, v) in &speeds {
+                    sc = sc.with_key(key, toml::Value::Float(v * f))?;
+                }
+            }
+            Ok(sc)
+        })
+        .collect::<Result<Vec<_>, Error>>()?;
     // fail early on a rig the design cannot take
     Simulation::new(&model, &scenes[0], SimOptions::default())?;
     let bar = common::bar(c, scenes.len() as u64, &format!("drawbar {}", design.name));
@@ -71,9 +100,11 @@ pub fn run(args: &Args) -> Result<(), Error> {
     let outcomes: Vec<Outcome> = outcomes.into_iter().collect::<Result<_, _>>()?;
     let points: Vec<DrawbarPoint> = slips
         .iter()
-        .zip(&outcomes)
-        .map(|(s, o)| DrawbarPoint::from_outcome(*s, &model, o))
+        .zip(outcomes.chunks(repeat))
+        .map(|(s, o)| DrawbarPoint::over_runs(*s, &model, o))
         .collect();
+    // the first (unperturbed) run of each slip, for the per-slip outputs
+    let firsts: Vec<&Outcome> = outcomes.iter().step_by(repeat).collect();
     let wall = started.elapsed().as_secs_f64();
     let weight = model.mass * scene.gravity;
     let soil = common::soil_name(&scene);
@@ -85,10 +116,12 @@ pub fn run(args: &Args) -> Result<(), Error> {
         "gravity": scene.gravity,
         "weight_n": weight,
         "tether_height_m": outcomes.first().map(|o| common::metric(o, "tether_height_m")),
+        "repeat": repeat,
         "points": points,
         "runs": outcomes
             .iter()
-            .map(|o| common::run_json(&design, &model, &scenes[0], o))
+            .zip(&scenes)
+            .map(|(o, sc)| common::run_json(&design, &model, sc, o))
             .collect::<Vec<_>>(),
         "wall_s": wall,
     });
@@ -110,7 +143,7 @@ pub fn run(args: &Args) -> Result<(), Error> {
             report::sinkage_vs_slip_plot(&format!("{} on {soil}: sinkage", design.name), &points)
                 .as_bytes(),
         )?;
-        for (s, o) in slips.iter().zip(&outcomes) {
+        for (s, o) in slips.iter().zip(&firsts) {
             let stem = format!("slip_{s:.2}");
             report::write_run(
                 dir,
@@ -138,18 +171,43 @@ pub fn run(args: &Args) -> Result<(), Error> {
             slips.len(),
             wall
         );
+        if repeat > 1 {
+            println!(
+                "{repeat} runs per slip (rig speed moved by k × {} % in run k): DP is their \
+                 mean ± its standard error, `runs s.d.` their spread; the other columns are \
+                 the first run's",
+                100.0 * report::REPEAT_SPEED_STEP
+            );
+        }
         println!(
-            "{:>6} {:>10} {:>9} {:>9} {:>11} {:>11} {:>9} {:>8}",
-            "slip", "DP N", "± N", "DP/W", "sinkage mm", "torque N·m", "η", "wall s"
+            "{:>6} {:>10} {:>9}{} {:>9} {:>11} {:>11} {:>9} {:>8}",
+            "slip",
+            "DP N",
+            "± N",
+            if repeat > 1 {
+                format!(" {:>10}", "runs s.d.")
+            } else {
+                String::new()
+            },
+            "DP/W",
+            "sinkage mm",
+            "torque N·m",
+            "η",
+            "wall s"
         );
         for p in &points {
             let tq = p.drive_torque_nm.iter().map(|t| t.1).sum::<f64>()
                 / p.drive_torque_nm.len().max(1) as f64;
             println!(
-                "{:>6.2} {:>10.2} {:>9.2} {:>9.4} {:>11.2} {:>11.3} {:>9.3} {:>8.1}{}",
+                "{:>6.2} {:>10.2} {:>9.2}{} {:>9.4} {:>11.2} {:>11.3} {:>9.3} {:>8.1}{}",
                 p.slip,
                 p.drawbar_pull_n,
                 p.drawbar_pull_n_stderr,
+                if repeat > 1 {
+                    format!(" {:>10.2}", p.drawbar_pull_n_run_sd)
+                } else {
+                    String::new()
+                },
                 p.drawbar_pull_coefficient,
                 1e3 * p.sinkage_mean_m,
                 tq,
@@ -160,8 +218,9 @@ pub fn run(args: &Args) -> Result<(), Error> {
                     .map_or(String::new(), |f| format!("  [{f}]"))
             );
         }
+        // (the first run's of each slip: a repeat's differ in their last digits only)
         let mut warnings: Vec<String> = Vec::new();
-        for o in &outcomes {
+        for o in &firsts {
             warnings.extend(o.warnings.iter().cloned());
         }
         common::print_warnings(&warnings);

@@ -103,9 +103,51 @@ pub struct DrawbarPoint {
     pub complete: bool,
     pub finding: Option<String>,
     pub wall_s: f64,
+    /// The runs behind the pull: 1, or `drawbar --repeat N`'s N runs of the same slip, each
+    /// with the rig's speed moved by k × [`REPEAT_SPEED_STEP`] (k = 0 … N − 1).
+    pub repeats: usize,
+    /// The pull of each run (N), and their sample standard deviation (N; NaN for one run).
+    pub drawbar_pull_n_runs: Vec<f64>,
+    pub drawbar_pull_n_run_sd: f64,
 }
 
+/// The relative change of the rig's speed from one repeated run to the next (`drawbar
+/// --repeat`): far too small to change the pull by itself (the soil law is rate-independent
+/// but for its damping), enough to start a whole rover on another trajectory.
+pub const REPEAT_SPEED_STEP: f64 = 2.5e-4;
+
 impl DrawbarPoint {
+    /// The point of `outs`, the runs of one slip (the first unperturbed): the pull, its
+    /// coefficient and its standard error are over the runs (the mean, and the standard
+    /// error of the mean from the runs' spread, which holds the rover's switching between
+    /// vibration states that one run's time average cannot show); every other figure is
+    /// the first run's. One run gives [`DrawbarPoint::from_outcome`].
+    pub fn over_runs(slip: f64, model: &Model, outs: &[Outcome]) -> DrawbarPoint {
+        let mut p = DrawbarPoint::from_outcome(slip, model, &outs[0]);
+        if outs.len() < 2 {
+            return p;
+        }
+        let runs: Vec<DrawbarPoint> = outs
+            .iter()
+            .map(|o| DrawbarPoint::from_outcome(slip, model, o))
+            .collect();
+        let n = runs.len() as f64;
+        let dp: Vec<f64> = runs.iter().map(|r| r.drawbar_pull_n).collect();
+        let mean = dp.iter().sum::<f64>() / n;
+        let sd = (dp.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+        p.drawbar_pull_n = mean;
+        p.drawbar_pull_coefficient =
+            runs.iter().map(|r| r.drawbar_pull_coefficient).sum::<f64>() / n;
+        p.drawbar_pull_n_stderr = sd / n.sqrt();
+        p.drawbar_pull_n_run_sd = sd;
+        p.drawbar_pull_n_runs = dp;
+        p.repeats = runs.len();
+        p.complete = runs.iter().all(|r| r.complete);
+        p.finding = runs.iter().find_map(|r| r.finding.clone());
+        p.wall_s = runs.iter().map(|r| r.wall_s).sum();
+        p
+    }
+
     /// The point of a tether run at `slip`.
     pub fn from_outcome(slip: f64, model: &Model, out: &Outcome) -> DrawbarPoint {
         let m = |k: &str| out.metrics.get(k).copied().unwrap_or(f64::NAN);
@@ -153,6 +195,9 @@ impl DrawbarPoint {
                 .map(|f| format!("{} at {:.2} s: {}", f.kind, f.time, f.cause))
                 .or_else(|| out.failure.as_ref().map(|f| f.cause.clone())),
             wall_s: out.wall_s,
+            repeats: 1,
+            drawbar_pull_n_runs: vec![m("drawbar_pull_n")],
+            drawbar_pull_n_run_sd: f64::NAN,
         }
     }
 }
@@ -162,7 +207,7 @@ impl DrawbarPoint {
 pub fn drawbar_csv(points: &[DrawbarPoint]) -> String {
     let mut s = String::from(
         "slip,drawbar_pull_n,drawbar_pull_n_stderr,drawbar_pull_coefficient,traction_efficiency,\
-         drive_power_w,sinkage_mean_m",
+         drive_power_w,sinkage_mean_m,repeats,drawbar_pull_n_run_sd",
     );
     if let Some(p) = points.first() {
         for (w, _) in &p.sinkage_m {
@@ -178,14 +223,16 @@ pub fn drawbar_csv(points: &[DrawbarPoint]) -> String {
     s.push_str(",complete\n");
     for p in points {
         s.push_str(&format!(
-            "{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{}",
             p.slip,
             p.drawbar_pull_n,
             p.drawbar_pull_n_stderr,
             p.drawbar_pull_coefficient,
             p.traction_efficiency.unwrap_or(f64::NAN),
             p.drive_power_w,
-            p.sinkage_mean_m
+            p.sinkage_mean_m,
+            p.repeats,
+            p.drawbar_pull_n_run_sd
         ));
         for (_, z) in &p.sinkage_m {
             s.push_str(&format!(",{z}"));

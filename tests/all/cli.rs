@@ -172,3 +172,76 @@ fn a_malformed_design_exits_with_code_2_and_names_file_and_line() {
     assert!(err.contains(&at), "stderr names {at}: {err}");
     assert!(err.contains("wheel.width"), "stderr names the key: {err}");
 }
+
+/// `drawbar --repeat N` runs each slip N times, the rig's speed moved by k × 0.025 % in run
+/// k, and gives DP as the runs' mean ± the standard error of that mean from their spread
+/// (the first run's figures elsewhere); `--repeat 0` is refused naming the option.
+#[test]
+fn drawbar_repeat_gives_the_mean_pull_of_the_runs_and_the_standard_error_of_their_spread() {
+    let design = repo_path("designs/mer/mer.toml");
+    let out = regolith(&[
+        "drawbar",
+        path_str(&design),
+        "--soil",
+        "hard",
+        "--slip",
+        "0.3",
+        "--repeat",
+        "2",
+        "--json",
+        "--quiet",
+    ]);
+    assert!(out.status.success(), "drawbar --repeat 2 failed");
+    let v: serde_json::Value =
+        serde_json::from_slice(&out.stdout).expect("drawbar --json prints one JSON object");
+    assert_eq!(v["repeat"], 2);
+    assert_eq!(v["runs"].as_array().map(|r| r.len()), Some(2), "two runs");
+    let p = &v["points"][0];
+    assert_eq!(p["repeats"], 2);
+    let runs: Vec<f64> = p["drawbar_pull_n_runs"]
+        .as_array()
+        .expect("the runs' pulls")
+        .iter()
+        .map(|x| x.as_f64().expect("a pull"))
+        .collect();
+    assert_eq!(runs.len(), 2);
+    // each run's own pull, as its run record gives it
+    for (k, dp) in runs.iter().enumerate() {
+        let own = v["runs"][k]["drawbar_pull_n"]
+            .as_f64()
+            .expect("a run's pull");
+        assert_eq!(*dp, own, "run {k}: {dp} against its record {own}");
+    }
+    let f = |k: &str| p[k].as_f64().unwrap_or_else(|| panic!("{k} is a number"));
+    let mean = 0.5 * (runs[0] + runs[1]);
+    let sd = (runs[0] - runs[1]).abs() / 2f64.sqrt();
+    assert!(
+        (f("drawbar_pull_n") - mean).abs() <= 1e-9 * mean.abs(),
+        "{p}"
+    );
+    assert!(
+        (f("drawbar_pull_n_run_sd") - sd).abs() <= 1e-9 * (1.0 + sd),
+        "{p}"
+    );
+    assert!(
+        (f("drawbar_pull_n_stderr") - sd / 2f64.sqrt()).abs() <= 1e-9 * (1.0 + sd),
+        "{p}"
+    );
+    // the second run's rig is 0.025 % faster
+    let speed = |k: usize| v["runs"][k]["metrics"]["tether_speed_ms"].as_f64();
+    eprintln!("runs {runs:?}, tether speeds {:?} {:?}", speed(0), speed(1));
+    let (v0, v1) = (
+        speed(0).expect("a tether speed"),
+        speed(1).expect("a tether speed"),
+    );
+    assert!(
+        (v1 / v0 - 1.00025).abs() < 1e-9,
+        "the second run's tether {v1} m/s against the first's {v0} m/s: not 0.025 % faster"
+    );
+    let refused = regolith(&["drawbar", path_str(&design), "--repeat", "0"]);
+    assert_eq!(refused.status.code(), Some(2), "--repeat 0 is refused");
+    assert!(
+        String::from_utf8_lossy(&refused.stderr).contains("--repeat"),
+        "the error names --repeat"
+    );
+}
