@@ -575,8 +575,9 @@ fn grouser_grid(factor: f64) -> f64 {
 /// pitches, gap fill, loose deposits and passive faces on): at s = 0.7 mss-d 86.1 N at the
 /// normal 7.14 mm, 83.8 N at the fine 3.85 mm (2.7 %), dry-sand 78.7 and 81.5 N (3.4 %); at
 /// s = 0.5 mss-d 87.5 and 86.2 N (1.6 %), dry-sand 79.0 and 81.9 N (3.6 %). At s = 0.9 the
-/// window mean's standard error (3.8–5.6 N, 6–10 %) exceeds the tolerance itself: see the
-/// README's known limitations. Without the gap fill at s = 0.7: mss-d 86.4 and 84.4 N,
+/// window mean's standard error (3.8–5.6 N, 6–10 %) exceeds the tolerance itself, but six runs
+/// per grid show a real gap of 21 % with the empirical slip-sinkage (1.2 % with it off): see
+/// the README's known limitations; s = 0.9 is not asserted here. Without the gap fill at s = 0.7: mss-d 86.4 and 84.4 N,
 /// dry-sand 99.3 and 99.1 N. Before the normal grid kept clear of the grouser pitch it was
 /// 7.9 mm, p/h = 12.9, and mss-d pulled 5.3–7 % above the fine grid there (old soil flow).
 const GRID_TOLERANCE: f64 = 0.05;
