@@ -572,12 +572,13 @@ fn grouser_grid(factor: f64) -> f64 {
 }
 
 /// Issue 7: under 5 % when the grid is refined once. Measured (the default window of 8
-/// pitches, gap fill, loose deposits and passive faces on): at s = 0.7 mss-d 86.1 N at the
-/// normal 7.14 mm, 83.8 N at the fine 3.85 mm (2.7 %), dry-sand 78.7 and 81.5 N (3.4 %); at
-/// s = 0.5 mss-d 87.5 and 86.2 N (1.6 %), dry-sand 79.0 and 81.9 N (3.6 %). At s = 0.9 the
-/// window mean's standard error (3.8–5.6 N, 6–10 %) exceeds the tolerance itself, but six runs
-/// per grid show a real gap of 21 % with the empirical slip-sinkage (1.2 % with it off): see
-/// the README's known limitations; s = 0.9 is not asserted here. Without the gap fill at s = 0.7: mss-d 86.4 and 84.4 N,
+/// pitches, gap fill, loose deposits and passive faces on; b_eff at least the soil's smallest
+/// plate): at s = 0.7 mss-d 86.15 N at the normal 7.14 mm, 86.99 N at the fine 3.85 mm
+/// (1.0 %), dry-sand 78.93 and 81.71 N (3.4 %); at s = 0.5 mss-d 87.47 and 87.40 N (0.1 %),
+/// dry-sand 79.30 and 81.97 N (3.3 %). With b_eff ≥ 2h alone mss-d was 83.8 N at s = 0.7
+/// (2.7 %) and 86.2 N at s = 0.5 (1.6 %) on the fine grid. At s = 0.9 the
+/// window mean's standard error (3.8–5.6 N, 6–10 %) exceeds the tolerance itself; six runs per
+/// grid pull 4.7 % apart (see the s = 0.9 test below), which one run cannot show. Without the gap fill at s = 0.7: mss-d 86.4 and 84.4 N,
 /// dry-sand 99.3 and 99.1 N. Before the normal grid kept clear of the grouser pitch it was
 /// 7.9 mm, p/h = 12.9, and mss-d pulled 5.3–7 % above the fine grid there (old soil flow).
 const GRID_TOLERANCE: f64 = 0.05;
@@ -637,6 +638,44 @@ fn grousered_drawbar_pull_under_one_grid_refinement_and_over_two_window_lengths(
             0.03,
         );
     }
+}
+
+/// Issue 7 at 90 % slip, where the grousered wheel digs in over the whole window: its
+/// sinkage changes by less than [`GRID_TOLERANCE`] when the grid is refined once. It did not
+/// while a patch narrower than the soil's smallest calibrated plate took b_eff = 2h: mss-d's
+/// k_c < 0 made such patches (a grouser's tip ahead of the rim, a strip between grousers)
+/// 28 % softer on the fine grid, and six runs per grid (the carriage speed moved by k ×
+/// 0.025 %) sank 62.2 and 68.4 mm and pulled 65.4 ± 0.5 and 53.9 ± 2.1 N. With b_eff at
+/// least the smallest plate (2 cm): 61.55 and 61.16 mm (s.d. 0.9 and 0.5 mm) and 65.8 ± 0.9
+/// and 62.7 ± 1.5 N (4.7 % apart). The pull of one run scatters by 2–4 N (s.d.) over the
+/// window, so it is printed, not asserted.
+#[test]
+fn a_grousered_wheel_at_90_percent_slip_sinks_alike_on_a_grid_refined_once() {
+    let (coarse, fine) = rayon::join(
+        || drawbar("mss-d", 0.9, true, None),
+        || drawbar("mss-d", 0.9, true, Some(grouser_grid(0.5))),
+    );
+    eprintln!(
+        "mss-d s = 0.9: {:.2} mm, DP {:.2} N at h = {:.4} m; {:.2} mm, DP {:.2} N at h = {:.4} m",
+        coarse.sinkage * 1e3,
+        coarse.dp,
+        coarse.spacing,
+        fine.sinkage * 1e3,
+        fine.dp,
+        fine.spacing
+    );
+    assert!(
+        fine.spacing < 0.6 * coarse.spacing,
+        "the fine grid {:.4} m is not about half the normal {:.4} m",
+        fine.spacing,
+        coarse.spacing
+    );
+    assert_rel(
+        "grousered sinkage at s = 0.9, grid refined once (m)",
+        coarse.sinkage,
+        fine.sinkage,
+        GRID_TOLERANCE,
+    );
 }
 
 /// (drawbar pull, sinkage) of each of `passes` passes of the grousered test wheel driven at

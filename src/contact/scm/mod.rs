@@ -85,7 +85,7 @@ pub struct ScmCounters {
     pub contact_nodes: u64,
     /// Patch-steps.
     pub patches: u64,
-    /// Patches whose b_eff was raised to the grid minimum 2h.
+    /// Patches whose b_eff was raised to the least width max(2h, the smallest plate).
     pub clamp_b_min: u64,
     /// Patches whose b_eff was raised to keep k_c/b + k_phi > 0 (k_c < 0).
     pub clamp_k_c: u64,
@@ -1550,7 +1550,14 @@ impl ScmContact {
                 } else {
                     0.0
                 };
-                let b_min = 2.0 * h;
+                // at least two node spacings (DESIGN.md §6.3) and the soil's smallest
+                // calibrated plate: k_c / b is not extrapolated below the plates it was fitted
+                // to, where a patch narrower than the wheel (a grouser's tip ahead of the rim,
+                // a strip between grousers) would otherwise take a stiffness set by the grid
+                // (mss-d, whose k_c < 0: 28 % softer at h = 3.85 mm than at 7.14 mm for such
+                // a patch), and a grousered wheel at 90 % slip dug 10 % deeper and pulled 21 %
+                // less on a grid refined once
+                let b_min = (2.0 * h).max(soil.plate_width_range[0]);
                 p.b_eff = p.b_raw;
                 if p.b_eff < b_min {
                     p.b_eff = b_min;

@@ -28,7 +28,8 @@ pub struct Patch {
     pub b_raw: f64,
     /// After clamps (m).
     pub b_eff: f64,
-    /// Which clamp set b_eff: 0 none, 1 the grid minimum 2h, 2 the negative-k_c minimum.
+    /// Which clamp set b_eff: 0 none, 1 the least width max(2h, the soil's smallest
+    /// calibrated plate), 2 the negative-k_c minimum.
     pub clamp: u8,
     /// Mean Bekker pressure with γ = 1 (Pa), for the γ exponent.
     pub mean_pressure: f64,
