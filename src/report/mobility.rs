@@ -123,14 +123,14 @@ impl DrawbarPoint {
     /// vibration states that one run's time average cannot show); every other figure is
     /// the first run's. One run gives [`DrawbarPoint::from_outcome`].
     pub fn over_runs(slip: f64, model: &Model, outs: &[Outcome]) -> DrawbarPoint {
-        let mut p = DrawbarPoint::from_outcome(slip, model, &outs[0]);
-        if outs.len() < 2 {
-            return p;
-        }
         let runs: Vec<DrawbarPoint> = outs
             .iter()
             .map(|o| DrawbarPoint::from_outcome(slip, model, o))
             .collect();
+        let mut p = runs[0].clone();
+        if runs.len() < 2 {
+            return p;
+        }
         let n = runs.len() as f64;
         let dp: Vec<f64> = runs.iter().map(|r| r.drawbar_pull_n).collect();
         let mean = dp.iter().sum::<f64>() / n;

@@ -583,6 +583,32 @@ fn grouser_grid(factor: f64) -> f64 {
 /// 7.9 mm, p/h = 12.9, and mss-d pulled 5.3–7 % above the fine grid there (old soil flow).
 const GRID_TOLERANCE: f64 = 0.05;
 
+/// The grousered test wheel on `soil` at slip `s` on the normal grid and on one refined once
+/// (checked to be about half the normal spacing), both printed.
+fn refined_pair(soil: &str, s: f64) -> (DrawbarRun, DrawbarRun) {
+    let (coarse, fine) = rayon::join(
+        || drawbar(soil, s, true, None),
+        || drawbar(soil, s, true, Some(grouser_grid(0.5))),
+    );
+    eprintln!(
+        "{soil} s = {s}: DP {:.3} N, sinkage {:.2} mm at h = {:.4} m; {:.3} N, {:.2} mm at h = \
+         {:.4} m",
+        coarse.dp,
+        coarse.sinkage * 1e3,
+        coarse.spacing,
+        fine.dp,
+        fine.sinkage * 1e3,
+        fine.spacing
+    );
+    assert!(
+        fine.spacing < 0.6 * coarse.spacing,
+        "the fine grid {:.4} m is not about half the normal {:.4} m",
+        fine.spacing,
+        coarse.spacing
+    );
+    (coarse, fine)
+}
+
 #[test]
 fn grousered_drawbar_pull_under_one_grid_refinement_and_over_two_window_lengths() {
     use rayon::prelude::*;
@@ -592,26 +618,11 @@ fn grousered_drawbar_pull_under_one_grid_refinement_and_over_two_window_lengths(
         ("dry-sand", 0.5),
         ("dry-sand", 0.7),
     ];
-    let fine_h = grouser_grid(0.5);
     let runs: Vec<(DrawbarRun, DrawbarRun)> = cases
         .par_iter()
-        .map(|&(soil, s)| {
-            let coarse = drawbar(soil, s, true, None);
-            let fine = drawbar(soil, s, true, Some(fine_h));
-            (coarse, fine)
-        })
+        .map(|&(soil, s)| refined_pair(soil, s))
         .collect();
     for ((soil, s), (coarse, fine)) in cases.iter().zip(&runs) {
-        eprintln!(
-            "{soil} s = {s}: DP {:.3} N at h = {:.4} m, {:.3} N at h = {:.4} m",
-            coarse.dp, coarse.spacing, fine.dp, fine.spacing
-        );
-        assert!(
-            fine.spacing < 0.6 * coarse.spacing,
-            "the fine grid {:.4} m is not about half the normal {:.4} m",
-            fine.spacing,
-            coarse.spacing
-        );
         assert_rel(
             "grousered drawbar pull, grid refined once (N)",
             coarse.dp,
@@ -651,25 +662,7 @@ fn grousered_drawbar_pull_under_one_grid_refinement_and_over_two_window_lengths(
 /// window, so it is printed, not asserted.
 #[test]
 fn a_grousered_wheel_at_90_percent_slip_sinks_alike_on_a_grid_refined_once() {
-    let (coarse, fine) = rayon::join(
-        || drawbar("mss-d", 0.9, true, None),
-        || drawbar("mss-d", 0.9, true, Some(grouser_grid(0.5))),
-    );
-    eprintln!(
-        "mss-d s = 0.9: {:.2} mm, DP {:.2} N at h = {:.4} m; {:.2} mm, DP {:.2} N at h = {:.4} m",
-        coarse.sinkage * 1e3,
-        coarse.dp,
-        coarse.spacing,
-        fine.sinkage * 1e3,
-        fine.dp,
-        fine.spacing
-    );
-    assert!(
-        fine.spacing < 0.6 * coarse.spacing,
-        "the fine grid {:.4} m is not about half the normal {:.4} m",
-        fine.spacing,
-        coarse.spacing
-    );
+    let (coarse, fine) = refined_pair("mss-d", 0.9);
     assert_rel(
         "grousered sinkage at s = 0.9, grid refined once (m)",
         coarse.sinkage,

@@ -107,14 +107,22 @@ impl Window {
         }
     }
 
+    /// The nodes two windows share, if any.
+    pub fn intersection(&self, o: &Window) -> Option<Window> {
+        let (i0, j0) = (self.i0.max(o.i0), self.j0.max(o.j0));
+        let i1 = (self.i0 + self.ni as i64).min(o.i0 + o.ni as i64);
+        let j1 = (self.j0 + self.nj as i64).min(o.j0 + o.nj as i64);
+        (i0 < i1 && j0 < j1).then(|| Window {
+            i0,
+            j0,
+            ni: (i1 - i0) as usize,
+            nj: (j1 - j0) as usize,
+        })
+    }
+
     /// Do two windows share nodes?
     pub fn overlaps(&self, o: &Window) -> bool {
-        !self.is_empty()
-            && !o.is_empty()
-            && self.i0 < o.i0 + o.ni as i64
-            && o.i0 < self.i0 + self.ni as i64
-            && self.j0 < o.j0 + o.nj as i64
-            && o.j0 < self.j0 + self.nj as i64
+        self.intersection(o).is_some()
     }
 }
 

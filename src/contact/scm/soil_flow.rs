@@ -680,20 +680,13 @@ impl ErosionScratch {
         let Some(w) = self.wrote else {
             return;
         };
-        let (i0, i1) = (
-            w.i0.max(win.i0),
-            (w.i0 + w.ni as i64).min(win.i0 + win.ni as i64),
-        );
-        let (j0, j1) = (
-            w.j0.max(win.j0),
-            (w.j0 + w.nj as i64).min(win.j0 + win.nj as i64),
-        );
-        for j in j0..j1 {
-            for i in i0..i1 {
-                let q = w.index(i, j);
-                if self.flags[q] & MOVED != 0 {
-                    nodes[win.index(i, j)] = self.nodes[q];
-                }
+        let Some(both) = w.intersection(win) else {
+            return;
+        };
+        for (_, i, j) in both.nodes() {
+            let q = w.index(i, j);
+            if self.flags[q] & MOVED != 0 {
+                nodes[win.index(i, j)] = self.nodes[q];
             }
         }
     }
