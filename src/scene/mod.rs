@@ -120,6 +120,11 @@ pub struct ScmOptions {
     /// through the whole suite switched on, and it does not yet give the rut guidance it was
     /// built for.
     pub side_walls: bool,
+    /// Rankine passive pressure on wheels' fronts from the soil they push ahead
+    /// (`contact::scm::bulldoze`); needs `soil_flow`. Default false: it lowers every
+    /// wheel's drawbar pull by b F' of its sinkage (the benchmark scene's by 4.9 N), which
+    /// the closed-form checks (Wong–Reece, the Bekker rigid wheel) do not include.
+    pub bulldozing: bool,
     /// The flanks of grousers the grid resolves press the soil beside them at most with its
     /// passive earth pressure (`contact::scm`, `passive_face`). Default true: it ends the
     /// slipping grousered wheel's runaway (mss-d, s = 0.9, loose deposits off: 103 N instead
@@ -528,6 +533,17 @@ fn resolve_scm(spec: &spec::ScmSpec, src: &SourceFile, errs: &mut Vec<InputError
             format!("{erosion_interval} is out of range: valid [0, 0.1] s"),
         ));
     }
+    let bulldozing = spec.bulldozing.unwrap_or(false);
+    if bulldozing && spec.soil_flow == Some(false) {
+        errs.push(
+            src.error_at_key(
+                "scm.bulldozing",
+                "needs scm.soil_flow = true: without the flow the soil is compacted in place and \
+             nothing is pushed ahead"
+                    .to_string(),
+            ),
+        );
+    }
     let sharpening = spec.gamma_sharpening.unwrap_or(2.4);
     if !(sharpening.is_finite() && (0.0..=10.0).contains(&sharpening)) {
         errs.push(src.error_at_key(
@@ -546,6 +562,7 @@ fn resolve_scm(spec: &spec::ScmSpec, src: &SourceFile, errs: &mut Vec<InputError
         erosion: spec.erosion.unwrap_or(true),
         erosion_interval,
         side_walls: spec.side_walls.unwrap_or(false),
+        bulldozing,
         passive_faces: spec.passive_faces.unwrap_or(true),
         gap_fill: spec.gap_fill.unwrap_or(true),
         loose_deposits: spec.loose_deposits.unwrap_or(true),

@@ -200,6 +200,10 @@ pub struct ScmSpec {
     /// Passive earth pressure on wheels' side walls. Default false.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub side_walls: Option<bool>,
+    /// Passive earth pressure on wheels' fronts from the soil they push ahead (needs
+    /// `soil_flow`). Default false.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bulldozing: Option<bool>,
     /// Steep faces (grousers, walls) press the soil beside them at most with its passive
     /// earth pressure. Default true.
     #[serde(default, skip_serializing_if = "Option::is_none")]

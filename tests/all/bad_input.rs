@@ -117,6 +117,18 @@ fn a_negative_time_step_is_rejected_with_its_valid_range() {
 }
 
 #[test]
+fn bulldozing_without_the_soil_flow_is_rejected_at_its_key() {
+    let t = format!("{SCENE}\n[scm]\nsoil_flow = false\nbulldozing = true\n");
+    scene_error(
+        "bulldozing-no-flow",
+        &t,
+        "bulldozing = true",
+        "scm.bulldozing",
+        &["needs scm.soil_flow = true"],
+    );
+}
+
+#[test]
 fn a_grid_finer_than_half_a_millimetre_is_rejected_with_its_valid_range() {
     let t = patch(SCENE, "grid_spacing = 0.01", "grid_spacing = 1e-7");
     scene_error(

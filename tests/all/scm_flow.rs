@@ -4,6 +4,7 @@
 
 use std::path::Path;
 
+use regolith::contact::scm::ScmCounters;
 use regolith::contact::scm::raster::Window;
 use regolith::contact::scm::side_wall::Rankine;
 use regolith::contact::scm::soil_flow::{EROSION_TOLERANCE, FlowCounters, erode};
@@ -442,38 +443,63 @@ fn hump_ahead(sim: &Simulation, model: &Model) -> f64 {
 
 /// Bulldozing (issue 5): a towed wheel and a driven one (s = 0.2) push a hump ahead of their
 /// footprint, and the soil above z0 is the deposited volume less the loose soil pressed out
-/// again. The towed wheel rides on what it pushed ahead: it sinks less below z0 with the flow
-/// on, and its rolling resistance stays within 1 % of the resistance without, so "flow on
-/// exceeds flow off" is not asserted. That is the Winkler soil's answer, not noise: the
-/// Bekker pressure at a node is γ k z^n of the sinkage below its own surface, so soil laid
-/// ahead of the wheel pre-loads nothing, the wheel carries its load at the same sinkage below
-/// the raised surface, and the compaction work per metre, b ∫ γ k z^n dz, the towed wheel's
-/// resistance, is the same. Measured: here (62 N in all) 4.863 → 4.848 N (−0.3 %); over an
-/// 18 s window under 200 N in all 23.562 → 23.561 N (−0.006 %, 0.2 standard errors), under a
-/// 200 N dead load (211 N in all) 24.953 → 24.991 N (+0.15 %, 4 standard errors); on the
-/// benchmark scene's wheel (r 0.25 m, b 0.2 m, lunar-nominal at Earth gravity, 12 s) 22.914 →
-/// 22.933 N (+0.08 %) at 150 N with the sinkage 16.88 → 15.91 mm, and 64.506 → 64.590 N
-/// (+0.13 %) at 400 N with 28.41 → 25.93 mm.
+/// again. The flow alone does not raise the towed wheel's rolling resistance: it rides on what
+/// it pushed ahead (it sinks less below z0), and its resistance stays within 1 % of the
+/// resistance without. That is the Winkler soil's answer, not noise: the Bekker pressure at a
+/// node is γ k z^n of the sinkage below its own surface, so soil laid ahead of the wheel
+/// pre-loads nothing, the wheel carries its load at the same sinkage below the raised surface,
+/// and the compaction work per metre, b ∫ γ k z^n dz, the towed wheel's resistance, is the
+/// same. Measured: here (62 N in all) 4.863 → 4.848 N (−0.3 %); on the benchmark scene's wheel
+/// (r 0.25 m, b 0.2 m, lunar-nominal at Earth gravity, 10 s) 22.913 → 22.939 N (+0.1 %) at
+/// 150 N with the sinkage 16.88 → 15.91 mm, and 64.503 → 64.566 N (+0.1 %) at 400 N with
+/// 28.41 → 25.93 mm. The soil the wheel's front pushes ahead fails in passive shear, which the
+/// columns do not resist: `scm.bulldozing` adds it (Rankine on the front, `contact::scm::
+/// bulldoze`), and with it the flow raises the resistance by b F' of the front's height: here
+/// 4.863 → 5.703 N (+17 %); on the benchmark wheel 22.913 → 26.197 N (+14.3 %) at 150 N and
+/// 64.503 → 71.474 N (+10.8 %) at 400 N, its force 3.085 N on a 1 cm grid and 3.078 N on a
+/// 5 mm one (0.2 %).
 #[test]
-fn a_towed_wheel_bulldozes_a_hump_and_rides_on_it_at_the_same_rolling_resistance() {
+fn a_towed_wheel_bulldozes_a_hump_and_meets_more_rolling_resistance_from_the_soil_it_pushes() {
     let model = single_wheel();
-    let mut resistance = [0.0; 2];
-    let mut sinkage = [0.0; 2];
-    for (k, (rig, flow)) in [
-        ("towed = true", false),
-        ("towed = true", true),
-        ("slip = 0.2", true),
+    let mut resistance = [0.0; 3];
+    let mut sinkage = [0.0; 3];
+    // (force, b F' of the mean height, mean height) on the 1 cm and the 5 mm grid
+    let mut front = [(0.0, 0.0, 0.0); 2];
+    for (k, (rig, scm)) in [
+        ("towed = true", "soil_flow = false\nerosion = false"),
+        ("towed = true", "soil_flow = true\nerosion = true"),
+        (
+            "towed = true",
+            "soil_flow = true\nerosion = true\nbulldozing = true",
+        ),
+        ("slip = 0.2", "soil_flow = true\nerosion = true"),
+        (
+            "towed = true",
+            "soil_flow = true\nerosion = true\nbulldozing = true",
+        ),
     ]
     .into_iter()
     .enumerate()
     {
-        let sc = scene(&wheel_text(
-            &model,
-            rig,
-            &format!("soil_flow = {flow}\nerosion = {flow}"),
-        ));
+        let flow = k > 0;
+        let mut text = wheel_text(&model, rig, scm);
+        if k == 4 {
+            text = text.replace("grid_spacing = 0.01", "grid_spacing = 0.005");
+        }
+        let sc = scene(&text);
         let mut sim = Simulation::new(&model, &sc, SimOptions::default()).unwrap();
-        run_to_end(&mut sim);
+        // the bulldozing counters from the window's start on
+        let n = (sim.timing.duration / sim.dt).round() as usize;
+        let n0 = (sim.timing.window[0] / sim.dt).round() as usize;
+        let mut before = ScmCounters::default();
+        for step in 0..n {
+            if step == n0 {
+                before = sim.scm().unwrap().counters.clone();
+            }
+            if sim.step().is_err() {
+                break;
+            }
+        }
         if flow {
             let ahead = hump_ahead(&sim, &model);
             let scm = sim.scm().unwrap();
@@ -491,22 +517,42 @@ fn a_towed_wheel_bulldozes_a_hump_and_rides_on_it_at_the_same_rolling_resistance
                 1e-9,
             );
         }
-        if k < 2 {
+        if k == 2 || k == 4 {
+            let scm = sim.scm().unwrap();
+            let (c, b): (&ScmCounters, &ScmCounters) = (&scm.counters, &before);
+            let steps = (c.bulldozing_steps - b.bulldozing_steps).max(1) as f64;
+            let z_w = (c.bulldozing_height_m - b.bulldozing_height_m) / steps;
+            let width = scm.cfg.wheel_width[0].unwrap();
+            front[k / 4] = (
+                (c.bulldozing_force_n - b.bulldozing_force_n) / steps,
+                width * scm.cfg.rankine.per_length(z_w).0,
+                z_w,
+            );
+        }
+        if k < 3 {
             let out = sim.finish();
             resistance[k] = -mean(&out, "drawbar_pull_n");
             sinkage[k] = mean(&out, "sinkage_m.wheel");
         }
     }
     eprintln!(
-        "motion resistance flow off {:.3} N, on {:.3} N; sinkage below z0 {:.2} mm, {:.2} mm",
+        "motion resistance flow off {:.3} N, on {:.3} N, on with bulldozing {:.3} N; sinkage \
+         below z0 {:.2}, {:.2}, {:.2} mm; the front {:.2} mm high pushed {:.3} N (b F' of its \
+         mean height {:.3} N), on a 5 mm grid {:.2} mm and {:.3} N",
         resistance[0],
         resistance[1],
+        resistance[2],
         sinkage[0] * 1e3,
-        sinkage[1] * 1e3
+        sinkage[1] * 1e3,
+        sinkage[2] * 1e3,
+        front[0].2 * 1e3,
+        front[0].0,
+        front[0].1,
+        front[1].2 * 1e3,
+        front[1].0
     );
-    // The SCM is a Winkler model: the soil it pushes ahead is overrun and compacted again,
-    // which raises the track rather than pushing back (the passive earth pressure of a
-    // bulldozed wedge is not in the model)
+    // the Winkler columns alone: the soil pushed ahead is overrun and compacted again, which
+    // raises the track rather than pushing back
     assert!(
         sinkage[1] < sinkage[0],
         "with the flow on the wheel sank {:.3} mm below z0, not less than {:.3} mm with it off",
@@ -515,9 +561,37 @@ fn a_towed_wheel_bulldozes_a_hump_and_rides_on_it_at_the_same_rolling_resistance
     );
     assert!(
         (resistance[1] - resistance[0]).abs() <= 0.01 * resistance[0],
-        "flow changed the rolling resistance by more than 1 %: {:.4} → {:.4} N",
+        "the flow without bulldozing changed the rolling resistance by more than 1 %: {:.4} → \
+         {:.4} N",
         resistance[0],
         resistance[1]
+    );
+    // the front's passive wedge: the tether carries it whole (it acts through the axle, so
+    // the towed wheel's free-rolling balance does not change), and it is Rankine's b F'
+    assert!(
+        resistance[2] > 1.05 * resistance[0],
+        "with bulldozing the rolling resistance {:.4} N does not exceed {:.4} N (flow off) by \
+         5 %",
+        resistance[2],
+        resistance[0]
+    );
+    assert_rel(
+        "resistance gained by bulldozing (N) against the front's mean force",
+        resistance[2] - resistance[1],
+        front[0].0,
+        0.01,
+    );
+    assert_rel(
+        "the front's mean force (N) against b F' of its mean height",
+        front[0].0,
+        front[0].1,
+        0.01,
+    );
+    assert_rel(
+        "the front's mean force (N) on a grid refined once against the 1 cm grid's",
+        front[1].0,
+        front[0].0,
+        0.03,
     );
 }
 
@@ -530,13 +604,17 @@ fn a_second_pass_in_its_own_rut_meets_little_compaction_resistance() {
     // yield pressure only for k_e ≲ 2.6 k. With the stiffer default k_e (20 × k) the second
     // pass yields again (the multi-pass effect of real sand: printed below).
     let model = single_wheel();
-    let passes = |soil: &str| {
-        let text = wheel_text(&model, "towed = true", "soil_flow = true\nerosion = false")
-            .replace("soil = \"lunar-nominal\"", &format!("soil = {soil}"))
-            .replace(
-                "gravity = 1.62",
-                "gravity = 1.62\nduration = 14.0\nwindow = [4.0, 14.0]",
-            );
+    let passes = |soil: &str, extra: &str| {
+        let text = wheel_text(
+            &model,
+            "towed = true",
+            &format!("soil_flow = true\nerosion = false{extra}"),
+        )
+        .replace("soil = \"lunar-nominal\"", &format!("soil = {soil}"))
+        .replace(
+            "gravity = 1.62",
+            "gravity = 1.62\nduration = 14.0\nwindow = [4.0, 14.0]",
+        );
         let sc = scene(&text);
         let mut sim = Simulation::new(&model, &sc, SimOptions::default()).unwrap();
         run_to_end(&mut sim);
@@ -545,8 +623,8 @@ fn a_second_pass_in_its_own_rut_meets_little_compaction_resistance() {
         run_to_end(&mut sim);
         (first, sim.finish())
     };
-    let (first, second) =
-        passes("{ base = \"lunar-nominal\", unloading_stiffness = 2e6, damping = 0.0 }");
+    let stated = "{ base = \"lunar-nominal\", unloading_stiffness = 2e6, damping = 0.0 }";
+    let (first, second) = passes(stated, "");
     let rc = |o: &Outcome| mean(o, "compaction_resistance_n.wheel");
     let (r1, r2) = (
         -mean(&first, "drawbar_pull_n"),
@@ -580,8 +658,25 @@ fn a_second_pass_in_its_own_rut_meets_little_compaction_resistance() {
         (z2 - z1) * 1e3,
         z1 * 1e3
     );
+    // with the bulldozing wedge (its work is in the compaction resistance): the rut's floor
+    // carries the second pass mostly elastically, and the elastic give pushes no wedge
+    let (first_b, second_b) = passes(stated, "\nbulldozing = true");
+    eprintln!(
+        "k_e 2e6 with bulldozing: compaction resistance pass 1 {:.3} N, pass 2 {:.3} N (×{:.3})",
+        rc(&first_b),
+        rc(&second_b),
+        rc(&second_b) / rc(&first_b)
+    );
+    assert!(
+        rc(&first_b) > rc(&first) && rc(&second_b) <= 0.2 * rc(&first_b),
+        "with bulldozing: second-pass compaction resistance {:.4} N exceeds 20 % of the first \
+         {:.4} N (or the wedge added nothing to the first: {:.4} N without)",
+        rc(&second_b),
+        rc(&first_b),
+        rc(&first)
+    );
     // the default unloading stiffness: the second pass still meets less resistance
-    let (first, second) = passes("\"lunar-nominal\"");
+    let (first, second) = passes("\"lunar-nominal\"", "");
     eprintln!(
         "default k_e: compaction resistance pass 1 {:.3} N, pass 2 {:.3} N (×{:.2}); sinkage {:.2} → {:.2} mm",
         rc(&first),

@@ -12,11 +12,14 @@
 //! 5. forces: F_i = dA_i (σ_i (−n) + τ_i t_i) at the ray hit, dA_i = h² / max(−n·n_base, cos 75°)
 //!    (`bekker-janosi`), or the seed's literal formula (`dlr-2010`);
 //! 6. side walls (`side_wall.rs`, `scm.side_walls`): Rankine passive pressure on a wheel's
-//!    side faces from the soil standing beside it, which the vertical rays cannot reach.
+//!    side faces from the soil standing beside it, which the vertical rays cannot reach;
+//! 7. bulldozing (`bulldoze.rs`, `scm.bulldozing`): Rankine passive pressure on a wheel's
+//!    front from the soil it pushes ahead, which the Winkler columns do not resist.
 //!
 //! `evaluate` reads only the committed soil and stages the new node states; `commit` writes
 //! them after the integrator has moved the bodies (DESIGN.md §5 step order).
 
+pub mod bulldoze;
 pub mod patch;
 pub mod powf;
 pub mod pressure;
@@ -30,6 +33,7 @@ use std::time::Instant;
 
 use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
+use self::bulldoze::{BulldozeSoil, BulldozeWheel};
 use self::patch::Patch;
 use self::pressure::{
     GammaScratch, LooseStress, PressureLaw, gamma_exponent, gamma_patch, gamma_sharpening,
@@ -131,6 +135,12 @@ pub struct ScmCounters {
     /// Wall-node-steps with a side-wall force, and the side walls' plastic work (J).
     pub side_wall_nodes: u64,
     pub side_wall_dissipated_j: f64,
+    /// Object-steps with a bulldozing force, Σ of that force (N) and of the front's height
+    /// (m) over them, and the wedges' plastic work (J).
+    pub bulldozing_steps: u64,
+    pub bulldozing_force_n: f64,
+    pub bulldozing_height_m: f64,
+    pub bulldozing_dissipated_j: f64,
 }
 
 /// A contact node's kinematics and shear for the force loop, found in a pass before it so
@@ -230,6 +240,8 @@ struct ObjScratch {
     shear: Vec<NodeShear>,
     /// Side-wall mobilisation, carried by node.
     walls: WallState,
+    /// Bulldozing mobilisation u (m) along the heading.
+    bulldoze_u: f64,
     /// A grousered wheel on a grid that resolves its grousers (`scm.gap_fill`): whether
     /// each gap between grousers is full of soil it carries, and scratch (per gap: its rim
     /// touched soil this step, some of its soil reaches the tip cylinder, its rim nodes;
@@ -1733,6 +1745,9 @@ impl ScmContact {
             let mut max_sinkage: f64 = 0.0;
             let mut normal_force = 0.0;
             let mut dissipated = 0.0;
+            // the lowest new plastic surface over the nodes that yielded (the bulldozing
+            // front's foot)
+            let mut yield_foot = f64::INFINITY;
             // the nodes' kinematics and shear first, then their Janosi factors four at a time
             o.shear.clear();
             for &(q, i, j) in &o.cnodes {
@@ -1825,6 +1840,7 @@ impl ScmContact {
                 }
                 if s.yielded {
                     counters.yielded_nodes += 1;
+                    yield_foot = yield_foot.min(node.z_ref - s.z_p);
                 }
                 // dissipated: plastic work and the damping part of the stress. The plastic
                 // increment Δz_p happened under the stress of the step before (the node's
@@ -1969,6 +1985,45 @@ impl ScmContact {
             f.dissipated_j += dissipated;
             f.rim_deflection = f.rim_deflection.max(rim_deflection);
             f.contact_length = f.contact_length.max((xmax - xmin + 1).max(0) as f64 * h);
+            // bulldozing (stage 7): the soil pushed ahead of a wheel's front, down to its
+            // lowest yielding node
+            if let (true, ObjectKind::Wheel(_), Some(width)) = (
+                cfg.options.bulldozing,
+                obj.kind,
+                cfg.wheel_width.get(k).copied().flatten(),
+            ) {
+                let wheel = BulldozeWheel {
+                    body: obj.body,
+                    pose_wo: &pose_wo,
+                    width,
+                };
+                let win = BulldozeSoil {
+                    win: &o.win,
+                    nodes: &o.nodes,
+                    z_obj: &o.z,
+                    contact: &o.contact,
+                    cnodes: &o.cnodes,
+                    foot: yield_foot,
+                };
+                let b = bulldoze::bulldoze(
+                    &wheel,
+                    &win,
+                    kin,
+                    &rot_wb,
+                    h,
+                    dt,
+                    &cfg.rankine,
+                    &mut o.bulldoze_u,
+                    f,
+                );
+                f.dissipated_j += b.dissipated_j;
+                if b.force_n > 0.0 {
+                    counters.bulldozing_steps += 1;
+                    counters.bulldozing_force_n += b.force_n;
+                    counters.bulldozing_height_m += b.height_m;
+                }
+                counters.bulldozing_dissipated_j += b.dissipated_j;
+            }
             counters.contact_nodes += contact_nodes as u64;
             counters.patches += o.patches.len() as u64;
             let big = o
@@ -2297,6 +2352,19 @@ impl ContactModel for ScmContact {
             (
                 "scm.side_wall.dissipated_j".into(),
                 c.side_wall_dissipated_j,
+            ),
+            ("scm.bulldozing.steps".into(), c.bulldozing_steps as f64),
+            (
+                "scm.bulldozing.mean_force_n".into(),
+                c.bulldozing_force_n / (c.bulldozing_steps.max(1) as f64),
+            ),
+            (
+                "scm.bulldozing.mean_height_m".into(),
+                c.bulldozing_height_m / (c.bulldozing_steps.max(1) as f64),
+            ),
+            (
+                "scm.bulldozing.dissipated_j".into(),
+                c.bulldozing_dissipated_j,
             ),
             ("scm.gamma_computed".into(), c.gamma_computed as f64),
             ("scm.gamma_reused".into(), c.gamma_reused as f64),

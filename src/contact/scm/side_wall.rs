@@ -72,7 +72,7 @@ use crate::terrain::{Node, Soil};
 pub const MOBILISATION_RATIO: f64 = 0.05;
 
 /// Floor of u_m (m), so that a wall a few micrometres high is not infinitely stiff.
-const MIN_MOBILISATION: f64 = 1e-5;
+pub const MIN_MOBILISATION: f64 = 1e-5;
 
 /// Marks a node that was not a wall node in the last step.
 const NOT_WALL: f64 = -1.0;
