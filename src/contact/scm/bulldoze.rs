@@ -14,13 +14,14 @@
 //!
 //! **Where.** The wheel's front is a wall of soil standing above the deepest soil the rim
 //! displaces plastically (its foot, z_f: the lowest new plastic surface z_ref − z_p over the
-//! object's contact nodes that yielded this step) across the rim's width. Its height is z_w = s̄ − z_f, s̄ the mean committed surface (z_ref − z_p) of
-//! the *front nodes*: the nodes not in contact within the rim's width (|e| < b/2 across the
-//! wheel) and up to 1.5 grid spacings ahead of the contact's leading edge, along the
-//! wheel's heading (the axle × the base normal, in the base plane), on the side the wheel
-//! moves toward. On fresh soil z_w is about the wheel's sinkage; a hump ahead makes it
-//! taller; the soil's elastic give under the rim is not pushed ahead (a floor that carries a
-//! second pass elastically gives no wedge; one it presses further gives that much).
+//! object's contact nodes that yielded this step) across the rim's width. Its height is
+//! z_w = s̄ − z_f, s̄ the mean committed surface (z_ref − z_p) of the *front nodes*: the
+//! nodes not in contact within the rim's width (|e| < b/2 across the wheel) and up to 1.5
+//! grid spacings ahead of the contact's leading edge, along the wheel's heading (the axle ×
+//! the base normal, in the base plane), on the side the wheel moves toward. On fresh soil
+//! z_w is about the wheel's sinkage; a hump ahead makes it taller; the soil's elastic give
+//! under the rim is not pushed ahead (a floor that carries a second pass elastically gives
+//! no wedge; one it presses further gives that much).
 //!
 //! **How much.** Rankine's passive force per unit wall length on a smooth vertical wall
 //! ([`Rankine::per_length`], as for the side walls), F' = ½ γ z_w² K_p + 2 c z_w √K_p, over
@@ -28,9 +29,9 @@
 //! on the rim's smooth circular front is normal to it, radial, so its resultant passes
 //! through the axle and puts no torque on the wheel. (Put at the front's resultant height
 //! above the foot instead, as on a vertical wall, it would spin a towed wheel up, and the
-//! rim's shear would cancel 98 % of it.) Bekker's formula for a wheel takes log-spiral coefficients for a
-//! rough inclined blade, several times Rankine's for φ = 35°; the smooth vertical wall is the
-//! lower bound, and the one the side walls use.
+//! rim's shear would cancel 98 % of it.) Bekker's formula for a wheel takes log-spiral
+//! coefficients for a rough inclined blade, several times Rankine's for φ = 35°; the smooth
+//! vertical wall is the lower bound, and the one the side walls use.
 //!
 //! **When.** As for the side walls, the passive state builds up over a wall displacement
 //! u_m = κ z_w ([`MOBILISATION_RATIO`]): the mobilised displacement u ∈ [−u_m, u_m] grows by
@@ -42,7 +43,7 @@
 //! plastic: F_b × (excess) is counted as dissipated in the contact's energy books.
 //!
 //! Only wheel objects bulldoze here, as only they have side walls. Reads: the window's
-//! committed soil, the rim heights, the contact nodes, the wheel's pose and velocity. Writes:
+//! committed soil, the contact nodes, the foot, the wheel's pose and velocity. Writes:
 //! the force into the object's force and the mobilisation u.
 
 use nalgebra::{Isometry3, Point3, Rotation3, Vector3};
@@ -73,12 +74,11 @@ pub struct BulldozeWheel<'a> {
     pub width: f64,
 }
 
-/// The soil window of one object: its grid window, committed nodes, rim heights, contact
-/// flags and contact nodes (dense index, i, j).
+/// The soil window of one object: its grid window, committed nodes, contact flags and
+/// contact nodes (dense index, i, j).
 pub struct BulldozeSoil<'a> {
     pub win: &'a Window,
     pub nodes: &'a [Node],
-    pub z_obj: &'a [f64],
     pub contact: &'a [bool],
     pub cnodes: &'a [(usize, i64, i64)],
     /// The front's foot z_f: the lowest new plastic surface over the contact nodes that
@@ -167,6 +167,8 @@ pub fn bulldoze(
     }
     let u_m = (MOBILISATION_RATIO * z_w).max(MIN_MOBILISATION);
     let full = soil.per_length(z_w).0 * wheel.width;
+    // (a front that got lower keeps what it can hold: only the advance beyond it is plastic)
+    let u_try = u.clamp(-u_m, u_m) + advance * dt;
     if u_try.abs() > u_m {
         out.dissipated_j = full * (u_try.abs() - u_m);
     }

@@ -2000,7 +2000,6 @@ impl ScmContact {
                 let win = BulldozeSoil {
                     win: &o.win,
                     nodes: &o.nodes,
-                    z_obj: &o.z,
                     contact: &o.contact,
                     cnodes: &o.cnodes,
                     foot: yield_foot,
