@@ -657,9 +657,9 @@ fn grousered_drawbar_pull_under_one_grid_refinement_and_over_two_window_lengths(
 /// k_c < 0 made such patches (a grouser's tip ahead of the rim, a strip between grousers)
 /// 28 % softer on the fine grid, and six runs per grid (the carriage speed moved by k ×
 /// 0.025 %) sank 62.2 and 68.4 mm and pulled 65.4 ± 0.5 and 53.9 ± 2.1 N. With b_eff at
-/// least the smallest plate (2 cm): 61.55 and 61.16 mm (s.d. 0.9 and 0.5 mm) and 65.8 ± 0.9
-/// and 62.7 ± 1.5 N (4.7 % apart). The pull of one run scatters by 2–4 N (s.d.) over the
-/// window, so it is printed, not asserted.
+/// least the smallest plate (2 cm), twelve runs per grid: 61.36 and 61.22 mm and 65.43 ± 0.65
+/// and 61.91 ± 0.85 N (5.4 ± 1.6 % apart, at the 5 %). The pull of one run scatters
+/// by 2–4 N (s.d.) over the window, so it is printed, not asserted.
 #[test]
 fn a_grousered_wheel_at_90_percent_slip_sinks_alike_on_a_grid_refined_once() {
     let (coarse, fine) = refined_pair("mss-d", 0.9);
