@@ -63,7 +63,8 @@ pub fn outcome(model: &Model, scene: &Scene) -> Result<Outcome, Error> {
         counters: Counters::default(),
         warnings: vec![
             "analytic fidelity: quasi-static Wong–Reece per wheel on the static loads (no \
-             γ, soil flow, grousers, load transfer or multi-pass); screening only"
+             γ, soil flow but for the bulldozing wedge of `scm.bulldozing`, grousers, load \
+             transfer or multi-pass); screening only"
                 .into(),
         ],
         wall_s,
@@ -134,6 +135,14 @@ pub fn evaluate(model: &Model, scene: &Scene) -> Result<BTreeMap<String, f64>, E
     } else {
         soil.n
     };
+    // `scm.bulldozing`: Rankine's passive wedge on each wheel's front, b F'(z) at the sinkage
+    // (the SCM's front height on fresh soil), with γ = ρ g cos β
+    let wedge = scene.scm.bulldozing.then(|| {
+        crate::contact::scm::side_wall::Rankine::new(
+            soil,
+            soil.density * g * scene.terrain.slope.cos(),
+        )
+    });
     let (mut dp_total, mut weight) = (0.0, 0.0);
     let mut torque = vec![0.0; model.wheels.len()];
     for (k, w) in model.wheels.iter().enumerate() {
@@ -148,7 +157,11 @@ pub fn evaluate(model: &Model, scene: &Scene) -> Result<BTreeMap<String, f64>, E
         out.insert(format!("sinkage_m.{}", w.name), st.sinkage);
         out.insert(format!("wheel_load_n.{}", w.name), loads[k]);
         out.insert(format!("slip.{}", w.name), slip);
-        dp_total += st.drawbar_pull;
+        let bulldozing = wedge.map_or(0.0, |r| case.width * r.per_length(st.sinkage).0);
+        if wedge.is_some() {
+            out.insert(format!("bulldozing_resistance_n.{}", w.name), bulldozing);
+        }
+        dp_total += st.drawbar_pull - bulldozing;
         weight += loads[k];
         torque[k] = st.torque;
     }

@@ -13,7 +13,7 @@ use regolith::model::Model;
 use regolith::scene::converge::{ConvergeOptions, OrderStatus, converge, run_level};
 use regolith::scene::{Preset, Scene};
 
-use crate::support::{repo_path, temp_dir};
+use crate::support::{assert_rel, repo_path, temp_dir};
 
 fn load(design: &str, scene: &str, sets: &[(&str, toml::Value)]) -> (Model, Scene) {
     let d = Design::load(&repo_path(design)).unwrap();
@@ -138,6 +138,36 @@ fn analytic_fidelity_runs_no_simulation_and_converge_reports_its_error() {
     assert_eq!(out.counters.steps, 0);
     assert!(out.metrics["drawbar_pull_n"] > 0.0 && out.metrics["sinkage_m.wheel"] > 0.0);
     assert!(wall < 0.05, "an analytic evaluation took {wall} s");
+    // with `scm.bulldozing` the analytic level subtracts the same wedge as the SCM: b F' of
+    // the sinkage (lunar-nominal: c 170 Pa, φ 35°, ρ 1500 kg/m³, at g = 9.81)
+    let (model_b, scene_b) = load(
+        "designs/single-wheel/single-wheel.toml",
+        "objectives/scenes/scm-benchmark.toml",
+        &[
+            ("fidelity.preset", toml::Value::String("analytic".into())),
+            ("scm.bulldozing", toml::Value::Boolean(true)),
+        ],
+    );
+    let out_b =
+        regolith::scene::analytic::run_scene(&model_b, &scene_b, Default::default()).unwrap();
+    let z = out_b.metrics["sinkage_m.wheel"];
+    let k_p = (std::f64::consts::FRAC_PI_4 + 0.5 * 35f64.to_radians())
+        .tan()
+        .powi(2);
+    let wedge = model_b.wheels[0].params.width
+        * (0.5 * 1500.0 * 9.81 * z * z * k_p + 2.0 * 170.0 * z * k_p.sqrt());
+    assert_rel(
+        "analytic bulldozing resistance (N) against b F' of the sinkage",
+        out_b.metrics["bulldozing_resistance_n.wheel"],
+        wedge,
+        1e-9,
+    );
+    assert_rel(
+        "analytic drawbar pull with bulldozing (N) against the pull without, less the wedge",
+        out_b.metrics["drawbar_pull_n"],
+        out.metrics["drawbar_pull_n"] - wedge,
+        1e-9,
+    );
     // converge on the plate at a coarse start: its analytic value (Bekker) is reported
     let (model, scene) = load(
         "designs/plate/plate.toml",
