@@ -659,7 +659,9 @@ fn grousered_drawbar_pull_under_one_grid_refinement_and_over_two_window_lengths(
 /// 0.025 %) sank 62.2 and 68.4 mm and pulled 65.4 ± 0.5 and 53.9 ± 2.1 N. With b_eff at
 /// least the smallest plate (2 cm), twelve runs per grid: 61.36 and 61.22 mm and 65.43 ± 0.65
 /// and 61.91 ± 0.85 N (5.4 ± 1.6 % apart, at the issue's 5 %). The pull of one run scatters
-/// by 2–4 N (s.d.) over the window, so it is printed, not asserted.
+/// by 2–4 N (s.d.) over the window, so it is printed, not asserted. A second refinement
+/// (2.72 mm, four runs) sinks 65.8 mm and pulls 55.8 ± 1.5 N: at 90 % slip neither has
+/// converged yet (README, issue 7).
 #[test]
 fn a_grousered_wheel_at_90_percent_slip_sinks_alike_on_a_grid_refined_once() {
     let (coarse, fine) = refined_pair("mss-d", 0.9);
