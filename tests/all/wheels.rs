@@ -449,8 +449,9 @@ fn check_gain_band(soil: &str, cohesion: f64, held: &[f64]) {
 }
 
 /// mss-d (c = 13.4 Pa, φ = 32°) holds the band at all three slips. Measured (δ = 21.3°,
-/// W = the rig's weight, `scm.gap_fill` on): gains +0.139, +0.135 and +0.035 at s = 0.5, 0.7
-/// and 0.9 against tan φ − tan δ = 0.234; the smooth wheel pulls DP/W 0.26–0.28, below
+/// W = the rig's weight, `scm.gap_fill` on): gains +0.139, +0.137 and +0.008 at s = 0.5, 0.7
+/// and 0.9 against tan φ − tan δ = 0.234 (at s = 0.9 twelve runs of the grousered wheel give
+/// +0.016 ± 0.004: one run scatters by 0.01–0.02 W); the smooth wheel pulls DP/W 0.26–0.28, below
 /// tan δ = 0.39. At s = 0.9 the grousered wheel carries the soil between its grousers out
 /// behind it and digs in (62 mm against the smooth wheel's 26 mm), so its gain is small.
 /// Without the gap fill it stood on its grouser tips, dug to 99 mm and lost 0.14 W.
@@ -547,7 +548,7 @@ loose_deposits = false
 }
 
 /// dry-sand (c = 1.04 kPa, φ = 28°) holds the band at all three slips (measured gains
-/// +0.132, +0.118, +0.124 at s = 0.5, 0.7, 0.9; the grousered wheel sinks 44, 63, 126 mm,
+/// +0.132, +0.118, +0.129 at s = 0.5, 0.7, 0.9; the grousered wheel sinks 44, 63, 124 mm,
 /// the smooth one 34, 42, 50 mm).
 #[test]
 fn grousers_raise_drawbar_pull_on_dry_sand_within_the_stated_band() {
@@ -573,12 +574,12 @@ fn grouser_grid(factor: f64) -> f64 {
 
 /// Issue 7: under 5 % when the grid is refined once. Measured (the default window of 8
 /// pitches, gap fill, loose deposits and passive faces on; b_eff at least the soil's smallest
-/// plate): at s = 0.7 mss-d 86.15 N at the normal 7.14 mm, 86.99 N at the fine 3.85 mm
-/// (1.0 %), dry-sand 78.93 and 81.71 N (3.4 %); at s = 0.5 mss-d 87.47 and 87.40 N (0.1 %),
-/// dry-sand 79.30 and 81.97 N (3.3 %). With b_eff ≥ 2h alone mss-d was 83.8 N at s = 0.7
-/// (2.7 %) and 86.2 N at s = 0.5 (1.6 %) on the fine grid. At s = 0.9 the
-/// window mean's standard error (3.8–5.6 N, 6–10 %) exceeds the tolerance itself; six runs per
-/// grid pull 4.7 % apart (see the s = 0.9 test below), which one run cannot show. Without the gap fill at s = 0.7: mss-d 86.4 and 84.4 N,
+/// plate, one b_eff per wheel): at s = 0.7 mss-d 86.35 N at the normal 7.14 mm, 87.36 N at
+/// the fine 3.85 mm (1.2 %), dry-sand 78.97 and 81.31 N (2.9 %); at s = 0.5 mss-d 87.82 and
+/// 87.61 N (0.2 %), dry-sand 79.06 and 82.06 N (3.7 %). With b_eff ≥ 2h alone mss-d was
+/// 83.8 N at s = 0.7 (2.7 %) and 86.2 N at s = 0.5 (1.6 %) on the fine grid. At s = 0.9 the
+/// window mean's standard error (3.8–5.6 N, 6–10 %) exceeds the tolerance itself; twelve runs
+/// per grid pull 2.4 ± 1.7 % apart (see the s = 0.9 test below), which one run cannot show. Without the gap fill at s = 0.7: mss-d 86.4 and 84.4 N,
 /// dry-sand 99.3 and 99.1 N. Before the normal grid kept clear of the grouser pitch it was
 /// 7.9 mm, p/h = 12.9, and mss-d pulled 5.3–7 % above the fine grid there (old soil flow).
 const GRID_TOLERANCE: f64 = 0.05;
@@ -658,10 +659,12 @@ fn grousered_drawbar_pull_under_one_grid_refinement_and_over_two_window_lengths(
 /// 28 % softer on the fine grid, and six runs per grid (the carriage speed moved by k ×
 /// 0.025 %) sank 62.2 and 68.4 mm and pulled 65.4 ± 0.5 and 53.9 ± 2.1 N. With b_eff at
 /// least the smallest plate (2 cm), twelve runs per grid: 61.36 and 61.22 mm and 65.43 ± 0.65
-/// and 61.91 ± 0.85 N (5.4 ± 1.6 % apart, at the issue's 5 %). The pull of one run scatters
-/// by 2–4 N (s.d.) over the window, so it is printed, not asserted. A second refinement
-/// (2.72 mm, four runs) sinks 65.8 mm and pulls 55.8 ± 1.5 N: at 90 % slip neither has
-/// converged yet (README, issue 7).
+/// and 61.91 ± 0.85 N (5.4 ± 1.6 % apart), and a second refinement (2.72 mm, four runs) sank
+/// 65.8 mm and pulled 55.8 ± 1.5 N: the more of the contact the grid split into small patches
+/// at b_min, the softer the soil. With one b_eff per wheel (its largest patch's): 60.11,
+/// 58.73 and 60.52 mm, and 65.66 ± 0.90, 64.09 ± 0.66 and 62.96 ± 1.72 N at 7.14, 3.85 and
+/// 2.72 mm (twelve, twelve and four runs: 2.4 ± 1.7 % and 1.8 ± 2.9 % apart). The pull of
+/// one run scatters by 2–4 N (s.d.) over the window, so it is printed, not asserted.
 #[test]
 fn a_grousered_wheel_at_90_percent_slip_sinks_alike_on_a_grid_refined_once() {
     let (coarse, fine) = refined_pair("mss-d", 0.9);

@@ -1585,6 +1585,24 @@ impl ScmContact {
                     _ => {}
                 }
             }
+            // a wheel's patches share its footprint's plate size, the largest patch's b_eff:
+            // the soil under a grouser tip ahead of the rim, or under a strip between
+            // grousers, is loaded by the same wheel as the rim's patch, and Bekker's k_c/b is
+            // a plate-size effect of that footprint, not of the grid's split of it. With a
+            // b_eff per patch, the finer the grid, the more of a grousered wheel's contact
+            // fell into small patches at b_min (mss-d, k_c < 0: 15 % softer than the rim's
+            // patch), and at 90 % slip its pull fell with every refinement (65.4, 61.9,
+            // 55.8 N at h = 7.14, 3.85, 2.72 mm)
+            if matches!(obj.kind, ObjectKind::Wheel(_)) && o.patches.len() > 1 {
+                let big = o
+                    .patches
+                    .iter()
+                    .max_by_key(|p| p.nodes)
+                    .map_or(0.0, |p| p.b_eff);
+                for p in &mut o.patches {
+                    p.b_eff = big;
+                }
+            }
             // Bekker stiffness k_c/b_eff + k_phi of each patch
             o.patch_k.clear();
             o.patch_k
