@@ -324,6 +324,18 @@ fn drawbar_with(
 
 /// [`drawbar_with`] for the design `d`.
 fn drawbar_of(d: &Design, soil: &str, s: f64, grid: Option<f64>, extra: &str) -> DrawbarRun {
+    drawbar_at(d, soil, s, grid, extra, 0.2)
+}
+
+/// [`drawbar_of`] with the carriage at `speed` (m/s).
+fn drawbar_at(
+    d: &Design,
+    soil: &str,
+    s: f64,
+    grid: Option<f64>,
+    extra: &str,
+    speed: f64,
+) -> DrawbarRun {
     let model = Model::compile(d).unwrap();
     let grid = grid.map_or(String::new(), |h| {
         format!("[fidelity]\ngrid_spacing = {h}\n")
@@ -337,7 +349,7 @@ soil = "{soil}"
 kind = "carriage"
 slip = {s}
 load = 150.0
-speed = 0.2
+speed = {speed}
 settle = 1.0
 ramp = 0.5
 {grid}
@@ -652,26 +664,79 @@ fn grousered_drawbar_pull_under_one_grid_refinement_and_over_two_window_lengths(
     }
 }
 
-/// Issue 7 at 90 % slip, where the grousered wheel digs in over the whole window: its
-/// sinkage changes by less than [`GRID_TOLERANCE`] when the grid is refined once. It did not
-/// while a patch narrower than the soil's smallest calibrated plate took b_eff = 2h: mss-d's
-/// k_c < 0 made such patches (a grouser's tip ahead of the rim, a strip between grousers)
-/// 28 % softer on the fine grid, and six runs per grid (the carriage speed moved by k ×
-/// 0.025 %) sank 62.2 and 68.4 mm and pulled 65.4 ± 0.5 and 53.9 ± 2.1 N. With b_eff at
-/// least the smallest plate (2 cm), twelve runs per grid: 61.36 and 61.22 mm and 65.43 ± 0.65
-/// and 61.91 ± 0.85 N (5.4 ± 1.6 % apart), and a second refinement (2.72 mm, four runs) sank
-/// 65.8 mm and pulled 55.8 ± 1.5 N: the more of the contact the grid split into small patches
-/// at b_min, the softer the soil. With one b_eff per wheel (its largest patch's): 60.11,
-/// 58.73 and 60.52 mm, and 65.66 ± 0.90, 64.09 ± 0.66 and 62.96 ± 1.72 N at 7.14, 3.85 and
-/// 2.72 mm (twelve, twelve and four runs: 2.4 ± 1.7 % and 1.8 ± 2.9 % apart). The pull of
-/// one run scatters by 2–4 N (s.d.) over the window, so it is printed, not asserted.
+/// Issue 7 at 90 % slip, where the grousered wheel digs in over the whole window: its pull
+/// and its sinkage change by less than [`GRID_TOLERANCE`] when the grid is refined once, as
+/// means over four runs per grid with the carriage speed moved by k × 0.025 % in run k (one
+/// run's pull scatters by 2–4 N, s.d.: the digging is chaotic, and the mean of perturbed runs
+/// is its estimator; the standard error of the means' difference is printed). Measured with
+/// the CLI's scenes (twelve runs per grid at 7.14 and 3.85 mm, four at 2.72 mm): 60.11, 58.73
+/// and 60.52 mm, 65.66 ± 0.90, 64.09 ± 0.66 and 62.96 ± 1.72 N (2.4 ± 1.7 % and 1.8 ± 2.9 %
+/// apart). It did not hold while each patch of a wheel took its own b_eff: the finer the
+/// grid, the more of the contact fell into small patches at b_min (mss-d, k_c < 0: 15 %
+/// softer), and twelve runs per grid pulled 65.43 ± 0.65 and 61.91 ± 0.85 N (5.4 %), four at
+/// 2.72 mm 55.8 ± 1.5 N; nor while a patch narrower than the soil's smallest calibrated plate
+/// took b_eff = 2h (six runs: 65.4 ± 0.5 and 53.9 ± 2.1 N, 62.2 and 68.4 mm).
 #[test]
-fn a_grousered_wheel_at_90_percent_slip_sinks_alike_on_a_grid_refined_once() {
-    let (coarse, fine) = refined_pair("mss-d", 0.9);
+fn a_grousered_wheel_at_90_percent_slip_pulls_and_sinks_alike_on_a_grid_refined_once() {
+    use rayon::prelude::*;
+    let d = Design::load(&repo_path("designs/single-wheel/single-wheel.toml"))
+        .unwrap()
+        .with_key("wheel.grousers", toml_value(GROUSERS))
+        .unwrap();
+    let runs = 4;
+    let jobs: Vec<(Option<f64>, usize)> = [None, Some(grouser_grid(0.5))]
+        .into_iter()
+        .flat_map(|g| (0..runs).map(move |k| (g, k)))
+        .collect();
+    let out: Vec<DrawbarRun> = jobs
+        .par_iter()
+        .map(|&(g, k)| drawbar_at(&d, "mss-d", 0.9, g, "", 0.2 * (1.0 + k as f64 * 2.5e-4)))
+        .collect();
+    let (coarse, fine) = out.split_at(runs);
+    assert!(
+        fine[0].spacing < 0.6 * coarse[0].spacing,
+        "the fine grid {:.4} m is not about half the normal {:.4} m",
+        fine[0].spacing,
+        coarse[0].spacing
+    );
+    // mean and standard error of the mean over the runs
+    let stat = |r: &[DrawbarRun], f: fn(&DrawbarRun) -> f64| {
+        let n = r.len() as f64;
+        let m = r.iter().map(f).sum::<f64>() / n;
+        let var = r.iter().map(|x| (f(x) - m).powi(2)).sum::<f64>() / (n - 1.0);
+        (m, (var / n).sqrt())
+    };
+    let (dp_c, se_c) = stat(coarse, |r| r.dp);
+    let (dp_f, se_f) = stat(fine, |r| r.dp);
+    let (z_c, _) = stat(coarse, |r| r.sinkage);
+    let (z_f, _) = stat(fine, |r| r.sinkage);
+    eprintln!(
+        "mss-d s = 0.9 over {runs} runs: DP {dp_c:.3} ± {se_c:.3} N, sinkage {:.2} mm at h = \
+         {:.4} m; {dp_f:.3} ± {se_f:.3} N, {:.2} mm at h = {:.4} m; the difference's standard \
+         error {:.1} % (runs {:?} and {:?} N)",
+        z_c * 1e3,
+        coarse[0].spacing,
+        z_f * 1e3,
+        fine[0].spacing,
+        100.0 * (se_c * se_c + se_f * se_f).sqrt() / dp_c,
+        coarse
+            .iter()
+            .map(|r| (r.dp * 100.0).round() / 100.0)
+            .collect::<Vec<_>>(),
+        fine.iter()
+            .map(|r| (r.dp * 100.0).round() / 100.0)
+            .collect::<Vec<_>>()
+    );
     assert_rel(
-        "grousered sinkage at s = 0.9, grid refined once (m)",
-        coarse.sinkage,
-        fine.sinkage,
+        "grousered drawbar pull at s = 0.9, mean of four runs, grid refined once (N)",
+        dp_c,
+        dp_f,
+        GRID_TOLERANCE,
+    );
+    assert_rel(
+        "grousered sinkage at s = 0.9, mean of four runs, grid refined once (m)",
+        z_c,
+        z_f,
         GRID_TOLERANCE,
     );
 }
