@@ -4,6 +4,7 @@ use std::path::Path;
 
 use regolith::design::Design;
 use regolith::model::Model;
+use regolith::report::mobility::REPEAT_SPEED_STEP;
 use regolith::scene::sim::SimOptions;
 use regolith::scene::{Outcome, Scene, Simulation};
 
@@ -690,7 +691,16 @@ fn a_grousered_wheel_at_90_percent_slip_pulls_and_sinks_alike_on_a_grid_refined_
         .collect();
     let out: Vec<DrawbarRun> = jobs
         .par_iter()
-        .map(|&(g, k)| drawbar_at(&d, "mss-d", 0.9, g, "", 0.2 * (1.0 + k as f64 * 2.5e-4)))
+        .map(|&(g, k)| {
+            drawbar_at(
+                &d,
+                "mss-d",
+                0.9,
+                g,
+                "",
+                0.2 * (1.0 + k as f64 * REPEAT_SPEED_STEP),
+            )
+        })
         .collect();
     let (coarse, fine) = out.split_at(runs);
     assert!(

@@ -46,10 +46,10 @@
 //! committed soil, the contact nodes, the foot, the wheel's pose and velocity. Writes:
 //! the force into the object's force and the mobilisation u.
 
-use nalgebra::{Isometry3, Point3, Rotation3, Vector3};
+use nalgebra::{Point3, Rotation3, Vector3};
 
 use super::raster::Window;
-use super::side_wall::{MIN_MOBILISATION, MOBILISATION_RATIO, Rankine};
+use super::side_wall::{MIN_MOBILISATION, MOBILISATION_RATIO, Rankine, WallWheel};
 use crate::contact::ObjectForce;
 use crate::dynamics::Kinematics;
 use crate::terrain::Node;
@@ -63,15 +63,6 @@ pub struct BulldozeStep {
     pub height_m: f64,
     /// Plastic work of the wedge (J).
     pub dissipated_j: f64,
-}
-
-/// One wheel for the bulldozing stage.
-pub struct BulldozeWheel<'a> {
-    pub body: usize,
-    /// Object pose in the world.
-    pub pose_wo: &'a Isometry3<f64>,
-    /// Rim width b (m).
-    pub width: f64,
 }
 
 /// The soil window of one object: its grid window, committed nodes, contact flags and
@@ -90,7 +81,7 @@ pub struct BulldozeSoil<'a> {
 /// what it did.
 #[allow(clippy::too_many_arguments)]
 pub fn bulldoze(
-    wheel: &BulldozeWheel,
+    wheel: &WallWheel,
     soil_win: &BulldozeSoil,
     kin: &Kinematics,
     rot_wb: &Rotation3<f64>,
@@ -101,17 +92,14 @@ pub fn bulldoze(
     f: &mut ObjectForce,
 ) -> BulldozeStep {
     let mut out = BulldozeStep::default();
-    let rot_bw = rot_wb.inverse();
-    let axle_b = rot_bw * (wheel.pose_wo.rotation * Vector3::y());
-    let a_len = (axle_b.x * axle_b.x + axle_b.y * axle_b.y).sqrt();
-    // a wheel lying on its side has no front standing in the soil
-    if a_len <= 0.1 || soil_win.cnodes.is_empty() {
+    let Some((a, hub_b)) = wheel.axle_in_base(rot_wb) else {
+        return out;
+    };
+    if soil_win.cnodes.is_empty() {
         return out;
     }
-    let a = (axle_b.x / a_len, axle_b.y / a_len);
     // heading: axle × base normal, in the base plane
     let fwd = (a.1, -a.0);
-    let hub_b = rot_bw * wheel.pose_wo.translation.vector;
     let fwd_w = rot_wb * Vector3::new(fwd.0, fwd.1, 0.0);
     let hub_w = Point3::from(wheel.pose_wo.translation.vector);
     let advance = kin.point_velocity(wheel.body, &hub_w).dot(&fwd_w);

@@ -33,7 +33,7 @@ use std::time::Instant;
 
 use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
-use self::bulldoze::{BulldozeSoil, BulldozeWheel};
+use self::bulldoze::BulldozeSoil;
 use self::patch::Patch;
 use self::pressure::{
     GammaScratch, LooseStress, PressureLaw, gamma_exponent, gamma_patch, gamma_sharpening,
@@ -1375,8 +1375,17 @@ impl ScmContact {
             o.phi.resize(n, 0.0);
             o.zn.resize(n, 0.0);
             o.flow.resize(n, NodeFlow::default());
-            // slip-sinkage, empirical: n = n₀ + n₁ s (Ding et al. 2011) with the wheel's slip
             let pose_wo = kin.pose_wb[obj.body] * obj.pose_bo;
+            // a wheel's geometry for the side walls and the bulldozing
+            let wall_wheel = match (obj.kind, cfg.wheel_width.get(k).copied().flatten()) {
+                (ObjectKind::Wheel(_), Some(width)) => Some(WallWheel {
+                    body: obj.body,
+                    pose_wo: &pose_wo,
+                    width,
+                }),
+                _ => None,
+            };
+            // slip-sinkage, empirical: n = n₀ + n₁ s (Ding et al. 2011) with the wheel's slip
             // the slip seen through a first-order filter (0.2 s): the instantaneous slip of a
             // rolling wheel jitters, and n₀ + n₁ max(s, 0) would rectify the jitter
             let s_now = match cfg.wheel_radius.get(k).copied().flatten() {
@@ -1496,18 +1505,9 @@ impl ScmContact {
             let any = !o.cnodes.is_empty();
             // side walls (stage 6), before the contact test: a wheel just off its rut floor
             // still has the rut walls beside it
-            if let (true, ObjectKind::Wheel(_), Some(width)) = (
-                cfg.options.side_walls,
-                obj.kind,
-                cfg.wheel_width.get(k).copied().flatten(),
-            ) {
-                let wheel = WallWheel {
-                    body: obj.body,
-                    pose_wo: &pose_wo,
-                    width,
-                };
+            if let (true, Some(wheel)) = (cfg.options.side_walls, wall_wheel.as_ref()) {
                 let walls = side_wall::side_walls(
-                    &wheel,
+                    wheel,
                     &o.win,
                     &o.tri,
                     &o.z,
@@ -2005,16 +2005,7 @@ impl ScmContact {
             f.contact_length = f.contact_length.max((xmax - xmin + 1).max(0) as f64 * h);
             // bulldozing (stage 7): the soil pushed ahead of a wheel's front, down to its
             // lowest yielding node
-            if let (true, ObjectKind::Wheel(_), Some(width)) = (
-                cfg.options.bulldozing,
-                obj.kind,
-                cfg.wheel_width.get(k).copied().flatten(),
-            ) {
-                let wheel = BulldozeWheel {
-                    body: obj.body,
-                    pose_wo: &pose_wo,
-                    width,
-                };
+            if let (true, Some(wheel)) = (cfg.options.bulldozing, wall_wheel.as_ref()) {
                 let win = BulldozeSoil {
                     win: &o.win,
                     nodes: &o.nodes,
@@ -2023,7 +2014,7 @@ impl ScmContact {
                     foot: yield_foot,
                 };
                 let b = bulldoze::bulldoze(
-                    &wheel,
+                    wheel,
                     &win,
                     kin,
                     &rot_wb,

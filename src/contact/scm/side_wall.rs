@@ -146,13 +146,30 @@ pub struct WallStep {
     pub force_n: f64,
 }
 
-/// One wheel's geometry and motion for the wall stage.
+/// One wheel's geometry and motion for the side-wall and bulldozing stages.
 pub struct WallWheel<'a> {
     pub body: usize,
     /// Object pose in the world.
     pub pose_wo: &'a Isometry3<f64>,
     /// Rim width b (m); the side planes are y_o = ±b/2.
     pub width: f64,
+}
+
+impl WallWheel<'_> {
+    /// The axle's unit direction in the base plane and the hub in the base frame; None for
+    /// a wheel lying on its side (|axle in the plane| ≤ 0.1), which has no side wall or front
+    /// standing in the soil.
+    pub fn axle_in_base(&self, rot_wb: &Rotation3<f64>) -> Option<((f64, f64), Vector3<f64>)> {
+        let rot_bw = rot_wb.inverse();
+        let axle_b = rot_bw * (self.pose_wo.rotation * Vector3::y());
+        let a_len = (axle_b.x * axle_b.x + axle_b.y * axle_b.y).sqrt();
+        (a_len > 0.1).then(|| {
+            (
+                (axle_b.x / a_len, axle_b.y / a_len),
+                rot_bw * self.pose_wo.translation.vector,
+            )
+        })
+    }
 }
 
 /// The side-wall forces of one wheel: adds them to `f`, updates `state`, returns what it did.
@@ -175,13 +192,7 @@ pub fn side_walls(
     let n = win.len();
     state.next.clear();
     state.next.resize(n, NOT_WALL);
-    let rot_bw = rot_wb.inverse();
-    let axle_b = rot_bw * (wheel.pose_wo.rotation * Vector3::y());
-    let a_len = (axle_b.x * axle_b.x + axle_b.y * axle_b.y).sqrt();
-    // a wheel lying on its side has no side wall standing in the soil
-    if a_len > 0.1 {
-        let a = (axle_b.x / a_len, axle_b.y / a_len);
-        let hub_b = rot_bw * wheel.pose_wo.translation.vector;
+    if let Some((a, hub_b)) = wheel.axle_in_base(rot_wb) {
         let half = 0.5 * wheel.width;
         // strip length per wall node: one node per grid column (or row) the wall crosses
         let strip = h / a.0.abs().max(a.1.abs());
