@@ -535,8 +535,8 @@ fn resolve_scm(spec: &spec::ScmSpec, src: &SourceFile, errs: &mut Vec<InputError
     }
     let bulldozing = spec.bulldozing.unwrap_or(false);
     if bulldozing && spec.soil_flow == Some(false) {
-        let why = "needs scm.soil_flow = true: without the flow the soil is compacted in place \
-                   and nothing is pushed ahead";
+        let why = "scm.bulldozing = true needs scm.soil_flow = true: without the flow the soil \
+                   is compacted in place and nothing is pushed ahead";
         errs.push(src.error_at_key("scm.bulldozing", why.to_string()));
     }
     let sharpening = spec.gamma_sharpening.unwrap_or(2.4);
