@@ -91,6 +91,9 @@ pub enum SlipSinkage {
 /// could fall. On the SCM benchmark scene (dt 0.5 ms) passes every step and every fifth
 /// give the same drawbar pull to 1e-3 N, at 0.6 the commit time.
 pub const EROSION_INTERVAL: f64 = 2.5e-3;
+/// Default time between flow passes (s): the erosion's, so that each erosion pass finds the
+/// deposits of its interval placed.
+pub const FLOW_INTERVAL: f64 = EROSION_INTERVAL;
 
 /// SCM switches.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -112,6 +115,11 @@ pub struct ScmOptions {
     /// pass covers every node an object's window held since the last one, plus the margin.
     /// Default [`EROSION_INTERVAL`].
     pub erosion_interval: f64,
+    /// Time between flow passes (s); 0 (or anything up to dt) spreads every step. Between
+    /// passes the horizontal share of each node's displaced volume is held at the node and
+    /// spread at the next pass along its volume-weighted direction
+    /// (`contact::scm::soil_flow::Pending`). Default [`FLOW_INTERVAL`].
+    pub flow_interval: f64,
     pub slip_sinkage: SlipSinkage,
     /// Rankine passive pressure on wheels' side walls (`contact::scm::side_wall`). Default
     /// false: on, it changes the path of the whole-rover drawbar runs at s = 0.5 (exomars
@@ -533,6 +541,13 @@ fn resolve_scm(spec: &spec::ScmSpec, src: &SourceFile, errs: &mut Vec<InputError
             format!("{erosion_interval} is out of range: valid [0, 0.1] s"),
         ));
     }
+    let flow_interval = spec.flow_interval.unwrap_or(FLOW_INTERVAL);
+    if !(flow_interval.is_finite() && (0.0..=0.1).contains(&flow_interval)) {
+        errs.push(src.error_at_key(
+            "scm.flow_interval",
+            format!("{flow_interval} is out of range: valid [0, 0.1] s"),
+        ));
+    }
     let bulldozing = spec.bulldozing.unwrap_or(false);
     if bulldozing && spec.soil_flow == Some(false) {
         let why = "scm.bulldozing = true needs scm.soil_flow = true: without the flow the soil \
@@ -556,6 +571,7 @@ fn resolve_scm(spec: &spec::ScmSpec, src: &SourceFile, errs: &mut Vec<InputError
         soil_flow: spec.soil_flow.unwrap_or(true),
         erosion: spec.erosion.unwrap_or(true),
         erosion_interval,
+        flow_interval,
         side_walls: spec.side_walls.unwrap_or(false),
         bulldozing,
         passive_faces: spec.passive_faces.unwrap_or(true),

@@ -194,6 +194,9 @@ pub struct ScmSpec {
     /// Time between erosion passes (s; 0: every step). Default 2.5e-3.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub erosion_interval: Option<f64>,
+    /// Time between flow passes (s; 0: every step). Default 2.5e-3.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flow_interval: Option<f64>,
     /// `off`, `empirical` (default) or `excavation`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub slip_sinkage: Option<String>,

@@ -939,10 +939,9 @@ fn a_wheel_pushed_sideways_in_a_driven_wheels_rut_meets_more_lateral_force_than_
     }
 }
 
-#[test]
-fn erosion_every_five_steps_gives_the_pull_sinkage_and_eroded_volume_of_erosion_every_step() {
-    // a driven wheel at s = 0.5 throws soil behind and beside it; erosion every step against
-    // the default `scm.erosion_interval` (2.5 ms: every fifth step at dt 0.5 ms)
+/// A driven wheel at s = 0.5 (it throws soil behind and beside it) run with `key = 0` (every
+/// step) and with the key at its default (2.5 ms: every fifth step at dt 0.5 ms), in parallel.
+fn every_step_and_every_fifth(key: &str) -> (Outcome, Outcome) {
     let model = single_wheel();
     let run = |interval: &str| {
         let sc = scene(&wheel_text(
@@ -951,47 +950,82 @@ fn erosion_every_five_steps_gives_the_pull_sinkage_and_eroded_volume_of_erosion_
             &format!("soil_flow = true\nerosion = true\n{interval}"),
         ));
         let sim = Simulation::new(&model, &sc, SimOptions::default()).unwrap();
-        let dt = sim.dt;
-        let out = sim.run();
-        (out, dt)
+        assert_eq!(sim.dt, 5e-4, "the scene's time step");
+        sim.run()
     };
-    let ((every, dt), (fifth, _)) = rayon::join(|| run("erosion_interval = 0"), || run(""));
-    assert_eq!(dt, 5e-4, "the scene's time step");
-    let counter = |o: &Outcome, name: &str| {
-        o.contact_counters
-            .iter()
-            .find(|(n, _)| n == name)
-            .map(|&(_, v)| v)
-            .unwrap_or_else(|| panic!("no counter {name}"))
-    };
-    let passes = |o: &Outcome| counter(o, "scm.flow.erosion_passes");
+    rayon::join(|| run(&format!("{key} = 0")), || run(""))
+}
+
+fn counter(o: &Outcome, name: &str) -> f64 {
+    o.contact_counters
+        .iter()
+        .find(|(n, _)| n == name)
+        .map(|&(_, v)| v)
+        .unwrap_or_else(|| panic!("no counter {name}"))
+}
+
+/// `fifth` ran at most about a fifth of the passes (counter `passes`) of `every`, and some.
+fn assert_a_fifth_of_the_passes(every: &Outcome, fifth: &Outcome, passes: &str) {
+    let [a, b] = [every, fifth].map(|o| counter(o, passes));
     assert!(
-        passes(&fifth) > 0.0 && passes(&fifth) < 0.21 * passes(&every),
-        "erosion passes: {} every step, {} at the interval",
-        passes(&every),
-        passes(&fifth)
+        b > 0.0 && b < 0.21 * a,
+        "{passes}: {a} every step, {b} at the interval"
     );
-    let eroded = |o: &Outcome| counter(o, "scm.flow.eroded_m3");
-    assert!(eroded(&every) > 0.0, "nothing eroded");
-    for (name, a, b, tol) in [
-        (
-            "drawbar pull (N)",
-            mean(&every, "drawbar_pull_n"),
-            mean(&fifth, "drawbar_pull_n"),
-            0.005,
-        ),
-        (
-            "sinkage (m)",
-            mean(&every, "sinkage_m.wheel"),
-            mean(&fifth, "sinkage_m.wheel"),
-            0.005,
-        ),
-        ("eroded volume (m³)", eroded(&every), eroded(&fifth), 0.02),
-    ] {
+}
+
+/// `every` and `fifth` agree on the pull and the sinkage within 0.5 %, and on `volumes`
+/// (counters, m³) within 2 %.
+fn assert_same_pull_sinkage_and(every: &Outcome, fifth: &Outcome, volumes: &[&str]) {
+    let pulls = [every, fifth].map(|o| mean(o, "drawbar_pull_n"));
+    let sinkages = [every, fifth].map(|o| mean(o, "sinkage_m.wheel"));
+    let mut cases = vec![
+        ("drawbar pull (N)".to_string(), pulls, 0.005),
+        ("sinkage (m)".to_string(), sinkages, 0.005),
+    ];
+    for v in volumes {
+        cases.push((v.to_string(), [every, fifth].map(|o| counter(o, v)), 0.02));
+    }
+    for (name, [a, b], tol) in cases {
         eprintln!(
             "{name}: every step {a:.6e}, every fifth {b:.6e} ({:+.3} %)",
             100.0 * (b / a - 1.0)
         );
-        assert_rel(name, b, a, tol);
+        assert_rel(&name, b, a, tol);
     }
+}
+
+#[test]
+fn erosion_every_five_steps_gives_the_pull_sinkage_and_eroded_volume_of_erosion_every_step() {
+    let (every, fifth) = every_step_and_every_fifth("erosion_interval");
+    assert_a_fifth_of_the_passes(&every, &fifth, "scm.flow.erosion_passes");
+    assert!(
+        counter(&every, "scm.flow.eroded_m3") > 0.0,
+        "nothing eroded"
+    );
+    assert_same_pull_sinkage_and(&every, &fifth, &["scm.flow.eroded_m3"]);
+}
+
+#[test]
+fn soil_flow_spread_every_five_steps_gives_the_pull_sinkage_and_deposits_of_a_spread_every_step() {
+    // between flow passes the horizontal flow is held at its source nodes and spread at the
+    // next pass as one source per node (`scm.flow_interval`)
+    let (every, fifth) = every_step_and_every_fifth("flow_interval");
+    assert_a_fifth_of_the_passes(&every, &fifth, "scm.flow.passes");
+    let held = counter(&fifth, "scm.flow.pending_m3");
+    let deposited = counter(&fifth, "scm.flow.deposited_m3");
+    eprintln!("held at the end {held:.3e} m³ of {deposited:.3e} m³ deposited");
+    assert!(
+        deposited > 0.0 && (0.0..0.01 * deposited).contains(&held),
+        "held {held:e} m³ against {deposited:e} m³ deposited"
+    );
+    assert_eq!(counter(&every, "scm.flow.pending_m3"), 0.0, "nothing held");
+    assert_same_pull_sinkage_and(
+        &every,
+        &fifth,
+        &[
+            "scm.flow.deposited_m3",
+            "scm.flow.roofed_m3",
+            "scm.flow.eroded_m3",
+        ],
+    );
 }

@@ -196,6 +196,8 @@ struct ObjScratch {
     flow: Vec<NodeFlow>,
     dep: Vec<f64>,
     border: soil_flow::Border,
+    /// The flow volume held at its source nodes until the next flow pass.
+    pending: soil_flow::Pending,
     /// Slip of the object (wheels), for slip-sinkage.
     slip: f64,
     /// Flexible rim: deflection of each segment (m), and scratch.
@@ -359,6 +361,8 @@ pub struct ScmContact {
     erosion_scratch: soil_flow::ErosionScratch,
     /// Time since the last erosion pass (s): 0 just after one.
     erosion_clock: f64,
+    /// Time since the last flow pass (`scm.flow_interval`).
+    flow_clock: f64,
 }
 
 impl ScmContact {
@@ -390,6 +394,7 @@ impl ScmContact {
             dt: 0.0,
             erosion_scratch: Default::default(),
             erosion_clock: 0.0,
+            flow_clock: 0.0,
         }
     }
 
@@ -475,6 +480,13 @@ impl ScmContact {
                 ni: (i1 - i0 + 1) as usize,
                 nj: (j1 - j0 + 1) as usize,
             };
+            if win != o.win {
+                // the flow volume held at nodes the new window leaves is compacted
+                let dropped = o.pending.remap(&o.win, &win);
+                self.flow.displaced += dropped;
+                self.flow.compacted += dropped;
+                self.flow.unplaced += dropped;
+            }
             if !(o.synced && !o.proposed && win == o.win) {
                 self.grid
                     .read_window(win.i0, win.j0, win.ni, win.nj, &mut o.nodes);
@@ -546,6 +558,12 @@ impl ScmContact {
                     + grid.len().abs_diff(o.nodes.len())
             })
             .sum()
+    }
+
+    /// The flow volume held at source nodes until the next flow pass (m³,
+    /// `scm.flow_interval`): displaced soil not yet counted as displaced.
+    pub fn pending_flow(&self) -> f64 {
+        self.objs.iter().fold(0.0, |s, o| s + o.pending.volume())
     }
 
     /// Whether the last step ended with an erosion pass (`scm.erosion_interval`).
@@ -2089,6 +2107,14 @@ impl ContactModel for ScmContact {
             let u = self.grid.rot_wb().inverse() * Vector3::z();
             [u.x, u.y, u.z]
         };
+        // a flow pass every `flow_interval` (at least every step), with the erosion's
+        // clock: at the same steps when the intervals are equal
+        self.flow_clock += self.dt;
+        let flush = self.flow_clock >= opts.flow_interval * (1.0 - 1e-9);
+        if flush {
+            self.flow_clock = 0.0;
+            self.flow.passes += 1;
+        }
         for k in 0..self.objs.len() {
             let o = &mut self.objs[k];
             if !o.active {
@@ -2097,12 +2123,15 @@ impl ContactModel for ScmContact {
             let n = o.win.len();
             // grown with zeros (displace clears the deposits it wrote last time)
             o.dep.resize(n, 0.0);
+            o.pending.resize(n);
             if opts.soil_flow || excavation.is_some() {
                 soil_flow::displace(
                     &o.win,
                     h,
                     self.dt,
                     opts.soil_flow,
+                    flush,
+                    &mut o.pending,
                     excavation,
                     &o.contact,
                     &o.cbox,
@@ -2333,6 +2362,8 @@ impl ContactModel for ScmContact {
             ("scm.flow.pressed_m3".into(), self.flow.pressed),
             ("scm.flow.unplaced_m3".into(), self.flow.unplaced),
             ("scm.flow.roofed_m3".into(), self.flow.roofed),
+            ("scm.flow.passes".into(), self.flow.passes as f64),
+            ("scm.flow.pending_m3".into(), self.pending_flow()),
             (
                 "scm.flow.bookkeeping_residual_m3".into(),
                 self.flow.residual,

@@ -71,6 +71,8 @@ pub struct FlowCounters {
     /// Largest slope excess left after erosion (rise/run beyond tan ψ).
     pub erosion_residual: f64,
     pub erosion_sweeps: u64,
+    /// Flow passes (one per `scm.flow_interval`), when held volumes are spread.
+    pub passes: u64,
     /// Erosion passes (one per `scm.erosion_interval`).
     pub erosion_passes: u64,
     /// Erosion passes (per object) that stopped at the sweep cap.
@@ -150,6 +152,75 @@ impl Border {
 /// Where a border's padding lies (node units): outside every window, which starts at 0.
 const PAD_AT: f32 = -1.0e4;
 
+/// The horizontal share of the displaced volume held at its source nodes between flow
+/// passes (`scm.flow_interval`): per node of an object's window the volume and its
+/// volume-weighted direction, spread over the border at the next pass as one source. Zero
+/// everywhere but at the nodes of `list`.
+#[derive(Debug, Clone, Default)]
+pub struct Pending {
+    /// Per window node: [volume (m³), Σ volume · dir_x, Σ volume · dir_y] (base plane).
+    at: Vec<[f64; 3]>,
+    /// The window nodes holding volume, in the order they first took some.
+    list: Vec<usize>,
+    /// Scratch of [`Pending::remap`].
+    spare: Vec<[f64; 3]>,
+}
+
+impl Pending {
+    /// The volume held (m³).
+    pub fn volume(&self) -> f64 {
+        self.list.iter().fold(0.0, |s, &k| s + self.at[k][0])
+    }
+
+    /// Size to a window of `n` nodes (the window it was sized to, or one remapped to).
+    pub fn resize(&mut self, n: usize) {
+        self.at.resize(n, [0.0; 3]);
+    }
+
+    /// Hold `volume` (m³) at window node `k`, flowing along the unit direction `dir`.
+    fn add(&mut self, k: usize, volume: f64, dir: [f64; 2]) {
+        let a = &mut self.at[k];
+        if a[0] == 0.0 {
+            self.list.push(k);
+        }
+        a[0] += volume;
+        a[1] += volume * dir[0];
+        a[2] += volume * dir[1];
+    }
+
+    /// Carry the held volume from window `from` to window `to` (the object's window moved).
+    /// Returns the volume at nodes `to` does not hold (m³): the caller compacts it.
+    pub fn remap(&mut self, from: &Window, to: &Window) -> f64 {
+        self.spare.clear();
+        self.spare.resize(to.len(), [0.0; 3]);
+        let mut dropped = 0.0;
+        let mut kept = 0;
+        for m in 0..self.list.len() {
+            let k = self.list[m];
+            let (i, j) = from.node(k);
+            if to.contains(i, j) {
+                let q = to.index(i, j);
+                self.spare[q] = self.at[k];
+                self.list[kept] = q;
+                kept += 1;
+            } else {
+                dropped += self.at[k][0];
+            }
+        }
+        self.list.truncate(kept);
+        std::mem::swap(&mut self.at, &mut self.spare);
+        dropped
+    }
+
+    /// Drop everything held (zeroing the nodes of `list`).
+    fn clear(&mut self) {
+        for &k in &self.list {
+            self.at[k] = [0.0; 3];
+        }
+        self.list.clear();
+    }
+}
+
 /// Spread `volume` over the border nodes ahead of direction `dir` (unit, base plane) from
 /// the node at window-local (`fi`, `fj`) (node units), adding heights to the border's
 /// deposits. The weight cos θ / d is (Δr · dir)⁺ / |Δr|²: no square roots. Returns the volume
@@ -216,7 +287,7 @@ fn spread_avx2(
     let (mut acc, mut acc_hi) = (_mm256_setzero_pd(), _mm256_setzero_pd());
     let (vfi, vfj) = (_mm256_set1_ps(fi), _mm256_set1_ps(fj));
     let (d0, d1) = (_mm256_set1_ps(dir[0]), _mm256_set1_ps(dir[1]));
-    let zero = _mm256_setzero_ps();
+    let (zero, one) = (_mm256_setzero_ps(), _mm256_set1_ps(1.0));
     for k in (0..n).step_by(8) {
         // SAFETY: k + 8 ≤ n, the length of x, y, mask and w
         let (bx, by, m) = unsafe {
@@ -230,7 +301,10 @@ fn spread_avx2(
         let along = _mm256_add_ps(_mm256_mul_ps(dx, d0), _mm256_mul_ps(dy, d1));
         // max(along, +0): along where along > 0, else +0.0 (as the scalar select)
         let ahead = _mm256_max_ps(along, zero);
-        let d2 = _mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy));
+        let d2 = _mm256_max_ps(
+            _mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy)),
+            one,
+        );
         let v = _mm256_mul_ps(_mm256_div_ps(ahead, d2), m);
         // SAFETY: as above
         unsafe { _mm256_storeu_ps(w.as_mut_ptr().add(k), v) };
@@ -247,12 +321,14 @@ fn spread_avx2(
 }
 
 /// The weight cos θ / d of a border node at (dx, dy) from the source (node units), looking
-/// along `dir`: (Δr · dir)⁺ / |Δr|², times its `mask` (1, or 0 for padding).
+/// along `dir`: (Δr · dir)⁺ / |Δr|², times its `mask` (1, or 0 for padding). |Δr|² is at
+/// least 1 between distinct nodes; it is held to 1, so that a held source that is now a
+/// border node itself ([`Pending`]) gives itself the weight 0.
 #[inline(always)]
 fn weight(dx: f32, dy: f32, dir: [f32; 2], mask: f32) -> f32 {
     let along = dx * dir[0] + dy * dir[1];
     let ahead = if along > 0.0 { along } else { 0.0 };
-    ahead / (dx * dx + dy * dy) * mask
+    ahead / (dx * dx + dy * dy).max(1.0) * mask
 }
 
 /// Raise the deposits `dep` by the share w / `wsum` of `volume` (m³; heights in m on cells
@@ -283,8 +359,8 @@ fn sum_lanes(a: &[f64; 8]) -> f64 {
     ((a[0] + a[4]) + (a[1] + a[5])) + ((a[2] + a[6]) + (a[3] + a[7]))
 }
 
-/// The weights of border nodes at (x, y) seen from (fi, fj) (node units; a border node is
-/// never the source, so |Δr|² ≥ 1; `mask` 0 marks padding) into `w`, their sum (in f64) in
+/// The weights of border nodes at (x, y) seen from (fi, fj) (node units; |Δr|² held to at
+/// least 1, see [`weight`]; `mask` 0 marks padding) into `w`, their sum (in f64) in
 /// eight interleaved partial sums, and the deposits `dep` (one per border node) raised by
 /// the normalised share of `volume`. The border is padded to whole chunks of eight
 /// ([`Border::pad`]); a shorter remainder would be left out. Branch-free over plain slices,
@@ -333,12 +409,23 @@ fn spread_kernel(
 /// object (a slipping wheel's grousers would otherwise fill the gaps between them and the
 /// room under the rising rear rim with soil that the next grouser meets at once). What does
 /// not fit is compacted, counted as `roofed`.
+///
+/// **Flow passes** (`scm.flow_interval`). The horizontal share of a node's displaced volume
+/// is held at the node (`pending`) and spread at the next pass (`flush`), as one source per
+/// node along its volume-weighted direction, over the border of that step. A node with
+/// nothing held spreads at once in a pass step, so a pass every step is the per-step spread
+/// exactly. The counters take a held volume when it is spread (displaced, deposited or
+/// compacted alike), so displaced = compacted + deposited holds at every step; what is held
+/// is `Pending::volume`. The border is built only in a pass step (or for excavation, which
+/// is placed every step).
 #[allow(clippy::too_many_arguments)]
 pub fn displace(
     win: &Window,
     h: f64,
     dt: f64,
     flow_on: bool,
+    flush: bool,
+    pending: &mut Pending,
     excavation: Option<f64>,
     contact: &[bool],
     cbox: &Window,
@@ -356,8 +443,8 @@ pub fn displace(
         #[inline(always)]
         |avx2| {
             displace_with(
-                win, h, dt, flow_on, excavation, contact, cbox, roof, nodes, next, flow, border,
-                dep, c, avx2,
+                win, h, dt, flow_on, flush, pending, excavation, contact, cbox, roof, nodes, next,
+                flow, border, dep, c, avx2,
             )
         },
     )
@@ -371,6 +458,8 @@ fn displace_with(
     h: f64,
     dt: f64,
     flow_on: bool,
+    flush: bool,
+    pending: &mut Pending,
     excavation: Option<f64>,
     contact: &[bool],
     cbox: &Window,
@@ -397,8 +486,9 @@ fn displace_with(
     let (ci0, cj0) = (cbox.i0 as usize, cbox.j0 as usize);
     let (ci1, cj1) = (ci0 + cbox.ni, cj0 + cbox.nj);
     let (ri0, ri1) = (ci0.saturating_sub(1), (ci1 + 1).min(ni));
-    // (no contact node: no border either)
-    let (rj0, rj1) = if cbox.is_empty() {
+    // (no contact node: no border either; none needed between flow passes but for
+    // excavation)
+    let (rj0, rj1) = if cbox.is_empty() || !flush && excavation.is_none() {
         (0, 0)
     } else {
         (cj0.saturating_sub(1), (cj1 + 1).min(nj))
@@ -446,19 +536,28 @@ fn displace_with(
         let v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
         if dzp > 0.0 {
             let dv = dzp * h * h;
-            displaced += dv;
             let vh2 = v[0] * v[0] + v[1] * v[1];
             // (|v| < V_MIN compared as squares: no square root per node)
             if !flow_on || v2 < V_MIN * V_MIN || vh2 <= 0.0 {
+                displaced += dv;
                 compacted += dv;
             } else {
                 let dvh = dv * vh2 / v2;
                 let vhn = vh2.sqrt();
-                let placed = spread(h, border, at, [v[0] / vhn, v[1] / vhn], dvh, avx2);
-                deposited += placed;
-                compacted += dv - placed;
-                if placed == 0.0 {
-                    c.unplaced += dvh;
+                let dir = [v[0] / vhn, v[1] / vhn];
+                if flush && pending.at[k][0] == 0.0 {
+                    displaced += dv;
+                    let placed = spread(h, border, at, dir, dvh, avx2);
+                    deposited += placed;
+                    compacted += dv - placed;
+                    if placed == 0.0 {
+                        c.unplaced += dvh;
+                    }
+                } else {
+                    // held to the next pass: counted then
+                    displaced += dv - dvh;
+                    compacted += dv - dvh;
+                    pending.add(k, dvh, dir);
                 }
             }
         }
@@ -484,6 +583,26 @@ fn displace_with(
                 }
             }
         }
+    }
+    // the held volumes, one source per node (in the order the nodes first took some)
+    if flush {
+        for &k in &pending.list {
+            let [vol, sx, sy] = pending.at[k];
+            let norm = sx.hypot(sy);
+            displaced += vol;
+            let placed = if norm > 0.0 {
+                let at = ((k % ni) as f32, (k / ni) as f32);
+                spread(h, border, at, [sx / norm, sy / norm], vol, avx2)
+            } else {
+                0.0
+            };
+            deposited += placed;
+            compacted += vol - placed;
+            if placed == 0.0 {
+                c.unplaced += vol;
+            }
+        }
+        pending.clear();
     }
     // into the window, each border node's deposit up to the room under the object
     let mut roofed = 0.0;
@@ -1054,7 +1173,7 @@ mod tests {
             (seed >> 33) % m
         };
         let (h, volume) = (0.01, 3.7e-7);
-        let mut placed_cases = 0;
+        let (mut placed_cases, mut own_cases) = (0, 0);
         // (and long ones: hundreds of chunks)
         for n in (0..40).chain([517, 1100]) {
             let mut border = Border::default();
@@ -1069,14 +1188,12 @@ mod tests {
                 "padded {n} to {padded}"
             );
             let src = (next(side) as f32, next(side) as f32);
-            // (a border node is never the source)
-            if border.x[..n]
+            // a held source may be a border node itself (it left the contact): it takes
+            // nothing of its own volume
+            let own = border.x[..n]
                 .iter()
                 .zip(&border.y)
-                .any(|(&x, &y)| (x, y) == src)
-            {
-                continue;
-            }
+                .position(|(&x, &y)| (x, y) == src);
             // (and the axes: a zero component)
             let a = match n % 8 {
                 0 => 0.0,
@@ -1103,6 +1220,14 @@ mod tests {
             let c = spread(h, &mut border, src, dir, volume, avx2_detected());
             assert_eq!(p, c, "border of {n}: placed");
             assert_eq!(border.dep, portable, "border of {n}: deposits");
+            if let Some(m) = own {
+                assert_eq!(
+                    portable[m].to_bits(),
+                    0,
+                    "border of {n}: the source took some"
+                );
+                own_cases += 1;
+            }
             // the padding takes nothing (+0.0 exactly)
             assert!(
                 portable[n..].iter().all(|d| d.to_bits() == 0),
@@ -1119,7 +1244,41 @@ mod tests {
             }
         }
         assert!(placed_cases > 30, "only {placed_cases} borders took volume");
-        println!("the spread kernels agreed on 42 borders ({placed_cases} placed volume)");
+        assert!(own_cases > 0, "no border held its source");
+        println!(
+            "the spread kernels agreed on 42 borders ({placed_cases} placed volume, \
+             {own_cases} held their source)"
+        );
+    }
+
+    #[test]
+    fn held_flow_volume_follows_its_nodes_when_the_window_moves() {
+        let from = Window {
+            i0: 10,
+            j0: 20,
+            ni: 4,
+            nj: 3,
+        };
+        let to = Window { i0: 11, ..from };
+        let mut p = Pending::default();
+        p.resize(from.len());
+        // (10, 21) leaves the window; (12, 21) twice, along two directions; (13, 22)
+        p.add(from.index(10, 21), 1e-7, [1.0, 0.0]);
+        p.add(from.index(12, 21), 2e-7, [1.0, 0.0]);
+        p.add(from.index(12, 21), 2e-7, [0.0, -1.0]);
+        p.add(from.index(13, 22), 4e-7, [0.6, 0.8]);
+        assert_eq!(p.list.len(), 3, "a node is listed once");
+        assert!((p.volume() - 9e-7).abs() < 1e-22, "held {}", p.volume());
+        let dropped = p.remap(&from, &to);
+        assert_eq!(dropped, 1e-7, "the node the window left");
+        assert_eq!(p.at.len(), to.len());
+        assert_eq!(p.at[to.index(12, 21)], [4e-7, 2e-7, -2e-7]);
+        assert_eq!(p.at[to.index(13, 22)], [4e-7, 4e-7 * 0.6, 4e-7 * 0.8]);
+        let held = p.at.iter().filter(|a| a[0] != 0.0).count();
+        assert_eq!((held, p.list.len()), (2, 2), "nothing else is held");
+        p.clear();
+        assert!(p.at.iter().all(|a| *a == [0.0; 3]) && p.list.is_empty());
+        assert_eq!(p.volume().to_bits(), 0, "an empty hold is +0 m³");
     }
 
     #[test]
