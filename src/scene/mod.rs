@@ -118,7 +118,8 @@ pub struct ScmOptions {
     /// Time between flow passes (s); 0 (or anything up to dt) spreads every step. Between
     /// passes the horizontal share of each node's displaced volume is held at the node and
     /// spread at the next pass along its volume-weighted direction
-    /// (`contact::scm::soil_flow::Pending`). Default [`FLOW_INTERVAL`].
+    /// (`contact::scm::soil_flow::Pending`); an object whose contact nodes changed (its
+    /// border moved) spreads what it holds at once. Default [`FLOW_INTERVAL`].
     pub flow_interval: f64,
     pub slip_sinkage: SlipSinkage,
     /// Rankine passive pressure on wheels' side walls (`contact::scm::side_wall`). Default

@@ -129,6 +129,18 @@ fn bulldozing_without_the_soil_flow_is_rejected_at_its_key() {
 }
 
 #[test]
+fn a_negative_flow_interval_is_rejected_with_its_valid_range() {
+    let t = format!("{SCENE}\n[scm]\nflow_interval = -0.01\n");
+    scene_error(
+        "flow-interval-negative",
+        &t,
+        "flow_interval = -0.01",
+        "scm.flow_interval",
+        &["-0.01 is out of range", "valid [0, 0.1] s"],
+    );
+}
+
+#[test]
 fn a_grid_finer_than_half_a_millimetre_is_rejected_with_its_valid_range() {
     let t = patch(SCENE, "grid_spacing = 0.01", "grid_spacing = 1e-7");
     scene_error(

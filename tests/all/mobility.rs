@@ -256,6 +256,43 @@ fn mer_drawbar_pull_on_mss_d_is_negative_at_zero_slip_and_rises_with_slip_as_doe
     drawbar_pull_rises_with_slip("mer");
 }
 
+#[test]
+fn exomars_grousers_move_as_much_soil_with_the_flow_in_passes_as_with_the_flow_every_step() {
+    // the default flow passes (`scm.flow_interval`, 2.5 ms) against a pass every step, at
+    // s = 0.25. Grousers press the loose soil laid beside and behind them again and again: a
+    // pass held to the interval alone (the contact moving under held flow did not bring the
+    // pass forward) deposited 10 % less and pressed 9 % less at s = 0.3
+    let default = runs_of("exomars")
+        .into_iter()
+        .find(|r| r.slip == 0.25)
+        .expect("exomars at s = 0.25");
+    let base = shipped_scene("drawbar-mss-d.toml");
+    let sc = with(
+        &base,
+        &[("rig.slip", f(0.25)), ("scm.flow_interval", f(0.0))],
+    );
+    let every = run(&default.model, &sc);
+    let counter = |o: &Outcome, name: &str| {
+        o.contact_counters
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|&(_, v)| v)
+            .unwrap_or_else(|| panic!("no counter {name}"))
+    };
+    let early = counter(&default.out, "scm.flow.early_passes");
+    assert!(early > 0.0, "no early flow pass");
+    eprintln!(
+        "drawbar pull {:.1} N every step, {:.1} N in passes ({early} early object passes)",
+        metric(&every, "drawbar_pull_n"),
+        metric(&default.out, "drawbar_pull_n")
+    );
+    for name in ["scm.flow.deposited_m3", "scm.flow.pressed_m3"] {
+        let (a, b) = (counter(&every, name), counter(&default.out, name));
+        eprintln!("{name}: every step {a:.4e}, in passes {b:.4e}");
+        assert_rel(name, b, a, 0.06);
+    }
+}
+
 /// Newton's second law along the tether for the whole rover: the mean tether pull equals the
 /// mean of the contact forces along the tether on every body (wheels and belly), up to the
 /// rover's mean acceleration over the window (m Δv / T, from the series) — within 1 % of the

@@ -230,6 +230,9 @@ struct ObjScratch {
     cbox: Window,
     /// Contact nodes this step: (dense index, i, j), in dense order.
     cnodes: Vec<(usize, i64, i64)>,
+    /// The contact nodes (i, j) at the last step, and whether this step's differ.
+    cnodes_last: Vec<(i64, i64)>,
+    contact_moved: bool,
     /// Mesh vertices posed in the base frame this step (those of the candidates), and the
     /// pass that posed each (`vert_pass[v] == pass`).
     verts_b: Vec<Point3<f64>>,
@@ -1505,6 +1508,18 @@ impl ScmContact {
                     }
                 }
             }
+            // whether a node entered or left the contact since the last step (its border
+            // moved: the flow held at the nodes is spread at this step's commit)
+            o.contact_moved = o.cnodes.len() != o.cnodes_last.len()
+                || o.cnodes
+                    .iter()
+                    .zip(&o.cnodes_last)
+                    .any(|(a, b)| (a.1, a.2) != *b);
+            if o.contact_moved {
+                o.cnodes_last.clear();
+                o.cnodes_last
+                    .extend(o.cnodes.iter().map(|&(_, i, j)| (i, j)));
+            }
             // z^n at the contact nodes, four at a time
             if n_exp != 1.0 {
                 let zn = &mut o.zn[..];
@@ -2110,7 +2125,8 @@ impl ContactModel for ScmContact {
         // a flow pass every `flow_interval` (at least every step), with the erosion's
         // clock: at the same steps when the intervals are equal
         self.flow_clock += self.dt;
-        let flush = self.flow_clock >= opts.flow_interval * (1.0 - 1e-9);
+        let flush_clock = self.flow_clock >= opts.flow_interval * (1.0 - 1e-9);
+        let flush = flush_clock;
         if flush {
             self.flow_clock = 0.0;
             self.flow.passes += 1;
@@ -2124,6 +2140,11 @@ impl ContactModel for ScmContact {
             // grown with zeros (displace clears the deposits it wrote last time)
             o.dep.resize(n, 0.0);
             o.pending.resize(n);
+            // (and whenever the contact, and with it the border, moved)
+            let flush = flush || o.contact_moved;
+            if flush && !o.pending.is_empty() {
+                self.flow.early_passes += u64::from(!flush_clock);
+            }
             if opts.soil_flow || excavation.is_some() {
                 soil_flow::displace(
                     &o.win,
@@ -2363,6 +2384,10 @@ impl ContactModel for ScmContact {
             ("scm.flow.unplaced_m3".into(), self.flow.unplaced),
             ("scm.flow.roofed_m3".into(), self.flow.roofed),
             ("scm.flow.passes".into(), self.flow.passes as f64),
+            (
+                "scm.flow.early_passes".into(),
+                self.flow.early_passes as f64,
+            ),
             ("scm.flow.pending_m3".into(), self.pending_flow()),
             (
                 "scm.flow.bookkeeping_residual_m3".into(),

@@ -73,6 +73,8 @@ pub struct FlowCounters {
     pub erosion_sweeps: u64,
     /// Flow passes (one per `scm.flow_interval`), when held volumes are spread.
     pub passes: u64,
+    /// Objects' flow passes between those, because their contact moved with flow held.
+    pub early_passes: u64,
     /// Erosion passes (one per `scm.erosion_interval`).
     pub erosion_passes: u64,
     /// Erosion passes (per object) that stopped at the sweep cap.
@@ -170,6 +172,11 @@ impl Pending {
     /// The volume held (m³).
     pub fn volume(&self) -> f64 {
         self.list.iter().fold(0.0, |s, &k| s + self.at[k][0])
+    }
+
+    /// Whether nothing is held.
+    pub fn is_empty(&self) -> bool {
+        self.list.is_empty()
     }
 
     /// Size to a window of `n` nodes (the window it was sized to, or one remapped to).
@@ -411,8 +418,9 @@ fn spread_kernel(
 /// not fit is compacted, counted as `roofed`.
 ///
 /// **Flow passes** (`scm.flow_interval`). The horizontal share of a node's displaced volume
-/// is held at the node (`pending`) and spread at the next pass (`flush`), as one source per
-/// node along its volume-weighted direction, over the border of that step. A node with
+/// is held at the node (`pending`) and spread at the next pass (`flush`: the interval is up,
+/// or a node entered or left the object's contact, which moves the border), as one source
+/// per node along its volume-weighted direction, over the border of that step. A node with
 /// nothing held spreads at once in a pass step, so a pass every step is the per-step spread
 /// exactly. The counters take a held volume when it is spread (displaced, deposited or
 /// compacted alike), so displaced = compacted + deposited holds at every step; what is held
