@@ -483,7 +483,7 @@ impl ScmContact {
                 ni: (i1 - i0 + 1) as usize,
                 nj: (j1 - j0 + 1) as usize,
             };
-            if win != o.win {
+            if win != o.win && !o.pending.is_empty() {
                 // the flow volume held at nodes the new window leaves is compacted
                 let dropped = o.pending.remap(&o.win, &win);
                 self.flow.displaced += dropped;
@@ -2125,9 +2125,8 @@ impl ContactModel for ScmContact {
         // a flow pass every `flow_interval` (at least every step), with the erosion's
         // clock: at the same steps when the intervals are equal
         self.flow_clock += self.dt;
-        let flush_clock = self.flow_clock >= opts.flow_interval * (1.0 - 1e-9);
-        let flush = flush_clock;
-        if flush {
+        let pass = self.flow_clock >= opts.flow_interval * (1.0 - 1e-9);
+        if pass {
             self.flow_clock = 0.0;
             self.flow.passes += 1;
         }
@@ -2141,9 +2140,9 @@ impl ContactModel for ScmContact {
             o.dep.resize(n, 0.0);
             o.pending.resize(n);
             // (and whenever the contact, and with it the border, moved)
-            let flush = flush || o.contact_moved;
-            if flush && !o.pending.is_empty() {
-                self.flow.early_passes += u64::from(!flush_clock);
+            let flush = pass || o.contact_moved;
+            if flush && !pass && !o.pending.is_empty() {
+                self.flow.early_passes += 1;
             }
             if opts.soil_flow || excavation.is_some() {
                 soil_flow::displace(

@@ -179,7 +179,8 @@ impl Pending {
         self.list.is_empty()
     }
 
-    /// Size to a window of `n` nodes (the window it was sized to, or one remapped to).
+    /// Size to a window of `n` nodes: the window it was remapped to, or any window while
+    /// nothing is held (all zeros then).
     pub fn resize(&mut self, n: usize) {
         self.at.resize(n, [0.0; 3]);
     }
