@@ -19,7 +19,7 @@ use regolith::scene::mobility::{SearchSettings, gradeability_search, steering_of
 use regolith::scene::sim::SimOptions;
 use regolith::scene::{Outcome, Scene, Simulation};
 
-use crate::support::{assert_abs, assert_rel, repo_path};
+use crate::support::{assert_abs, assert_rel, counter, repo_path};
 
 const G: f64 = 9.81;
 
@@ -272,14 +272,7 @@ fn exomars_grousers_move_as_much_soil_with_the_flow_in_passes_as_with_the_flow_e
         &[("rig.slip", f(0.25)), ("scm.flow_interval", f(0.0))],
     );
     let every = run(&default.model, &sc);
-    let counter = |o: &Outcome, name: &str| {
-        o.contact_counters
-            .iter()
-            .find(|(n, _)| n == name)
-            .map(|&(_, v)| v)
-            .unwrap_or_else(|| panic!("no counter {name}"))
-    };
-    let early = counter(&default.out, "scm.flow.early_passes");
+    let early = counter(&default.out.contact_counters, "scm.flow.early_passes");
     assert!(early > 0.0, "no early flow pass");
     eprintln!(
         "drawbar pull {:.1} N every step, {:.1} N in passes ({early} early object passes)",
@@ -287,7 +280,10 @@ fn exomars_grousers_move_as_much_soil_with_the_flow_in_passes_as_with_the_flow_e
         metric(&default.out, "drawbar_pull_n")
     );
     for name in ["scm.flow.deposited_m3", "scm.flow.pressed_m3"] {
-        let (a, b) = (counter(&every, name), counter(&default.out, name));
+        let (a, b) = (
+            counter(&every.contact_counters, name),
+            counter(&default.out.contact_counters, name),
+        );
         eprintln!("{name}: every step {a:.4e}, in passes {b:.4e}");
         assert_rel(name, b, a, 0.06);
     }

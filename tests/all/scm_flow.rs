@@ -14,7 +14,7 @@ use regolith::scene::sim::SimOptions;
 use regolith::scene::{Outcome, Scene, Simulation};
 use regolith::terrain::{BaseShape, SoilGrid};
 
-use crate::support::{assert_abs, assert_rel, repo_path};
+use crate::support::{assert_abs, assert_rel, counter, repo_path};
 
 fn single_wheel() -> Model {
     Model::compile(&Design::load(&repo_path("designs/single-wheel/single-wheel.toml")).unwrap())
@@ -956,17 +956,9 @@ fn every_step_and_every_fifth(key: &str) -> (Outcome, Outcome) {
     rayon::join(|| run(&format!("{key} = 0")), || run(""))
 }
 
-fn counter(o: &Outcome, name: &str) -> f64 {
-    o.contact_counters
-        .iter()
-        .find(|(n, _)| n == name)
-        .map(|&(_, v)| v)
-        .unwrap_or_else(|| panic!("no counter {name}"))
-}
-
 /// `fifth` ran at most about a fifth of the passes (counter `passes`) of `every`, and some.
 fn assert_a_fifth_of_the_passes(every: &Outcome, fifth: &Outcome, passes: &str) {
-    let [a, b] = [every, fifth].map(|o| counter(o, passes));
+    let [a, b] = [every, fifth].map(|o| counter(&o.contact_counters, passes));
     assert!(
         b > 0.0 && b < 0.21 * a,
         "{passes}: {a} every step, {b} at the interval"
@@ -983,7 +975,11 @@ fn assert_same_pull_sinkage_and(every: &Outcome, fifth: &Outcome, volumes: &[&st
         ("sinkage (m)".to_string(), sinkages, 0.005),
     ];
     for v in volumes {
-        cases.push((v.to_string(), [every, fifth].map(|o| counter(o, v)), 0.02));
+        cases.push((
+            v.to_string(),
+            [every, fifth].map(|o| counter(&o.contact_counters, v)),
+            0.02,
+        ));
     }
     for (name, [a, b], tol) in cases {
         eprintln!(
@@ -999,7 +995,7 @@ fn erosion_every_five_steps_gives_the_pull_sinkage_and_eroded_volume_of_erosion_
     let (every, fifth) = every_step_and_every_fifth("erosion_interval");
     assert_a_fifth_of_the_passes(&every, &fifth, "scm.flow.erosion_passes");
     assert!(
-        counter(&every, "scm.flow.eroded_m3") > 0.0,
+        counter(&every.contact_counters, "scm.flow.eroded_m3") > 0.0,
         "nothing eroded"
     );
     assert_same_pull_sinkage_and(&every, &fifth, &["scm.flow.eroded_m3"]);
@@ -1011,14 +1007,18 @@ fn soil_flow_spread_every_five_steps_gives_the_pull_sinkage_and_deposits_of_a_sp
     // next pass as one source per node (`scm.flow_interval`)
     let (every, fifth) = every_step_and_every_fifth("flow_interval");
     assert_a_fifth_of_the_passes(&every, &fifth, "scm.flow.passes");
-    let held = counter(&fifth, "scm.flow.pending_m3");
-    let deposited = counter(&fifth, "scm.flow.deposited_m3");
+    let held = counter(&fifth.contact_counters, "scm.flow.pending_m3");
+    let deposited = counter(&fifth.contact_counters, "scm.flow.deposited_m3");
     eprintln!("held at the end {held:.3e} m³ of {deposited:.3e} m³ deposited");
     assert!(
         deposited > 0.0 && (0.0..0.01 * deposited).contains(&held),
         "held {held:e} m³ against {deposited:e} m³ deposited"
     );
-    assert_eq!(counter(&every, "scm.flow.pending_m3"), 0.0, "nothing held");
+    assert_eq!(
+        counter(&every.contact_counters, "scm.flow.pending_m3"),
+        0.0,
+        "nothing held"
+    );
     assert_same_pull_sinkage_and(
         &every,
         &fifth,

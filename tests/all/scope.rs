@@ -14,15 +14,7 @@ use regolith::scene::sim::SimOptions;
 use regolith::scene::{Scene, Simulation};
 use regolith::terrain::Dem;
 
-use crate::support::{repo_path, toml_value};
-
-fn counter(counters: &[(String, f64)], name: &str) -> f64 {
-    counters
-        .iter()
-        .find(|(n, _)| n == name)
-        .map(|(_, v)| *v)
-        .unwrap_or_else(|| panic!("no counter {name} in {counters:?}"))
-}
+use crate::support::{counter, repo_path, toml_value};
 
 fn scene(path: &str, sets: &[(&str, toml::Value)]) -> Scene {
     let mut s = Scene::load(&repo_path(path)).unwrap();

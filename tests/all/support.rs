@@ -56,3 +56,14 @@ pub fn toml_value(text: &str) -> toml::Value {
 pub fn repo_path(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
 }
+
+/// The value of the contact counter `name` (an `Outcome`'s `contact_counters`); panics
+/// naming it when there is none.
+#[track_caller]
+pub fn counter(counters: &[(String, f64)], name: &str) -> f64 {
+    counters
+        .iter()
+        .find(|(n, _)| n == name)
+        .map(|(_, v)| *v)
+        .unwrap_or_else(|| panic!("no counter {name} in {counters:?}"))
+}
